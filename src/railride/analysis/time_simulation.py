@@ -78,6 +78,59 @@ class SimulationResult:
         """
         return float(np.max(np.abs(self[name])))
 
+    @property
+    def fs_hz(self) -> float:
+        """Sampling rate of the record. [Hz]"""
+        return float((self.t.size - 1) / (self.t[-1] - self.t[0]))
+
+    def evaluate(self, name: str, weighting: str | None = "Wb", start_s: float = 0.0):
+        """Time-domain ride metrics of one translational acceleration output.
+
+        The output is treated as a measured record sampled at :attr:`fs_hz`:
+        the whole record is weighted by the digital ISO 8041 / Sperling filter
+        (from rest, as the simulation starts from rest), then, from
+        ``start_s`` on,
+        RMS, VDV (ISO 2631-1 Eq. 5, over the evaluated duration), MTVV (1 s),
+        peak, crest factor, Sperling's W_z and the ISO 2631-1 basic-method
+        check (:func:`railride.comfort.record.evaluate_channel`).
+
+        Parameters
+        ----------
+        name : str
+            A translational acceleration output (unit m/s^2), e.g.
+            ``"z_centre_ddot"``.
+        weighting : str or None
+            Weighting name; None or ``"none"``: unweighted.
+        start_s : float
+            Skip the record before this time (start-up transient, the fade-in of
+            a track input), >= 0 and at least 1 s before the end. [s]
+
+        Returns
+        -------
+        railride.comfort.record.RecordEvaluation
+
+        Raises
+        ------
+        SignalError
+            For an output that is not simulated or not a translational
+            acceleration, or a ``start_s`` that leaves less than 1 s.
+        """
+        from ..comfort.record import evaluate_channel
+
+        unit = self.units[self.outputs.index(name)] if name in self.outputs else None
+        samples = self[name]
+        if unit is None or unit.split(" ")[0] != "m/s^2":
+            raise SignalError(f"output {name!r}: a {unit} output; the time-domain comfort metrics apply to "
+                              f"translational accelerations in m/s^2")
+        try:
+            start = float(start_s)
+        except (TypeError, ValueError):
+            raise SignalError(f"start_s: expected a time in s, got {start_s!r}") from None
+        if not np.isfinite(start) or start < 0.0 or start > self.t[-1] - 1.0:
+            raise SignalError(f"start_s = {start_s!r}: expected 0 <= start_s <= {self.t[-1] - 1.0:g} s "
+                              f"(at least 1 s of the {self.t[-1]:g} s record left to evaluate)")
+        return evaluate_channel(samples, self.fs_hz, weighting, channel=name, start_s=start)
+
     def to_csv(self, path) -> None:
         """Write ``t`` [s] and one column per output, atomically.
 

@@ -2,7 +2,10 @@
 
 from ._choices import WHEEL_INPUTS
 from ._common import (add_json_option, add_vehicle_options, check_figure_path, check_output_path,
-                      emit_json, model_from_args, parse_float, parse_seed)
+                      emit_json, model_from_args, parse_float, parse_seed, parse_weighting)
+
+#: ``--weighting`` not given: no comfort metrics (``none`` means unweighted metrics).
+_NOT_REQUESTED = False
 
 
 def register(sub):
@@ -30,9 +33,46 @@ def register(sub):
     p.add_argument("--csv", required=True, metavar="OUT.csv", help="output CSV (data, not a figure)")
     p.add_argument("--out", "--plot", dest="plot", metavar="FIG.png",
                    help="also plot the accelerations (png, pdf or svg)" + alias_help("--out", "--plot"))
+    p.add_argument("--weighting", metavar="W", type=parse_weighting, default=_NOT_REQUESTED,
+                   help="also evaluate every translational car-body and floor acceleration as a record: weighted RMS, VDV, MTVV, "
+                        "peak, crest factor, Sperling W_z, ISO 2631-1 checks (e.g. Wb, Wk, sperling-vertical; "
+                        "'none': unweighted)")
+    p.add_argument("--start", dest="start_s", type=parse_float, default=None, metavar="S",
+                   help="with --weighting: evaluate from this time [s] (default: 2 for --case track, the fade-in; "
+                        "0 for sine)")
     add_vehicle_options(p)
     add_json_option(p)
     p.set_defaults(func=run)
+
+
+def _car_body_accelerations(res):
+    """The translational car-body and floor accelerations of a result (not the bogies': nobody sits there)."""
+    return [o for o, u in zip(res.outputs, res.units)
+            if u.split(" ")[0] == "m/s^2" and not o.startswith(("z_b", "x_b"))]
+
+
+def _check_comfort_options(args):
+    """Refuse a bad --weighting/--start before any work; returns the start time [s] or None."""
+    from .._errors import ParameterError, RailrideError
+
+    if args.weighting is _NOT_REQUESTED:
+        if args.start_s is not None:
+            raise ParameterError("--start: only with --weighting (the comfort metrics it starts)")
+        return None
+    if args.weighting is not None:
+        from ..comfort.digital import minimum_sampling_rate
+
+        try:
+            need = minimum_sampling_rate(args.weighting)
+        except RailrideError as exc:  # "weighting: unknown name ..." -> the user's flag
+            raise ParameterError(f"--{exc}") from None
+        if args.fs_hz < need:
+            raise ParameterError(f"--fs {args.fs_hz:g}: --weighting {args.weighting} needs at least {need:g} Hz")
+    start = args.start_s if args.start_s is not None else (2.0 if args.input == "track" else 0.0)
+    if not 0.0 <= start <= args.duration_s - 1.0:
+        raise ParameterError(f"--start {start:g}: expected 0 <= S <= --duration - 1 = {args.duration_s - 1.0:g} s "
+                             f"(the metrics need at least 1 s of record)")
+    return start
 
 
 def run(args):
@@ -45,6 +85,7 @@ def run(args):
     if args.plot:
         fmt = check_figure_path(args.plot, "--out")
         targets.append((args.plot, "--out"))
+    start_s = _check_comfort_options(args)
     # every output is staged beside its target before the work and committed together at the end
     with atomic_outputs(targets) as tmps:
         model = model_from_args(args)
@@ -85,10 +126,25 @@ def run(args):
                   if args.input == "sine" else
                   {"track": args.track, "speed_kmh": args.speed_kmh, "seed": args.seed}),
                "max_abs": {o: res.max_abs(o) for o in res.outputs}}
+    comfort = {}
+    if start_s is not None:
+        comfort = {o: res.evaluate(o, args.weighting, start_s) for o in _car_body_accelerations(res)}
+        summary["comfort"] = {"weighting": args.weighting or "none", "start_s": start_s,
+                              "outputs": {o: e.to_dict() for o, e in comfort.items()}}
     if args.json:
         emit_json(summary)
     else:
         print(f"wrote {args.csv} ({t.size} samples, {len(res.outputs)} outputs)" + (f" and {args.plot}" if args.plot else ""))
         for o in res.outputs:
             print(f"  max |{o}| = {summary['max_abs'][o]:.5g} {res.units[res.outputs.index(o)]}")
+        if comfort:
+            print(f"comfort, {args.weighting or 'unweighted'}, from t = {start_s:g} s "
+                  f"(weighted RMS and MTVV [m/s^2], VDV [m/s^1.75]):")
+            print(f"  {'output':<14} {'rms':>9} {'vdv':>9} {'mtvv':>9} {'peak':>9} {'crest':>6}  comfort")
+            for o, e in comfort.items():
+                print(f"  {o:<14} {e.rms:9.4g} {e.vdv:9.4g} {e.mtvv:9.4g} {e.peak:9.4g} {e.crest_factor:6.3g}  "
+                      f"{e.comfort}")
+            for o, e in comfort.items():
+                for w in e.warnings:
+                    print(f"  note ({o}): {w}")
     return 0

@@ -172,7 +172,7 @@ def _channel_stats(samples, remove_mean: bool):
 
 
 def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove_mean: bool = False,
-                     channel: str = "") -> RecordEvaluation:
+                     channel: str = "", start_s: float = 0.0) -> RecordEvaluation:
     """Ride metrics of one unweighted acceleration channel, with checks.
 
     Parameters
@@ -188,6 +188,11 @@ def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove
         Subtract the channel's mean (gravity, sensor offset) before weighting.
     channel : str
         Channel name, for the result and its messages.
+    start_s : float
+        The metrics (and the mean and standard deviation) are taken from this
+        time on, after the *whole* record has been weighted: the weighting
+        filter then carries no start-up transient of its own into the
+        evaluated part. The evaluated duration is what remains. [s]
 
     Returns
     -------
@@ -196,12 +201,19 @@ def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove
     Raises
     ------
     SignalError
-        For a record shorter than the MTVV integration time (1 s).
+        For a record, from ``start_s``, shorter than the MTVV integration time (1 s).
     ParameterError
         For an unknown weighting name.
     """
     x, mean, std = _channel_stats(samples, remove_mean)
-    duration = x.size / fs_hz
+    if not isinstance(start_s, (int, float)) or not np.isfinite(start_s) or start_s < 0:
+        raise SignalError(f"start_s: expected a time >= 0 s, got {start_s!r}")
+    first = int(round(float(start_s) * fs_hz))
+    if first:
+        _, mean, std = _channel_stats(np.asarray(samples, dtype=float)[first:], False)
+        if remove_mean:
+            x = np.asarray(samples, dtype=float) - mean
+    duration = (x.size - first) / fs_hz
     if duration < MTVV_INTEGRATION_S:
         raise SignalError(f"record lasts {duration:g} s; expected at least {MTVV_INTEGRATION_S:g} s "
                           f"(the MTVV integration time)")
@@ -212,6 +224,7 @@ def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove
         a_w = weight_signal(x, fs_hz, name)
     sperling_name = name if name.startswith("sperling") else "sperling-vertical"
     a_s = a_w if sperling_name == name else weight_signal(x, fs_hz, sperling_name)
+    a_w, a_s = a_w[first:], a_s[first:]
     r = rms(a_w)
     wz = sperling_wz(rms(a_s))
     check = basic_method_check(a_w, fs_hz, MTVV_INTEGRATION_S)
