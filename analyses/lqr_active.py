@@ -8,7 +8,7 @@ Secondary vertical actuators: passive / skyhook / LQR / LQR with a deflection
 weight / lqr-track (full information with the track model) / LQG / H2-LMI,
 each tuned to the force budget; then the longitudinal layouts (the paper's
 theme) with LQR, lqr-track and LQG for body pitch. Prints whether each design
-meets the comfort goal (:func:`railride.active.evaluation.comfort_goal`: 40 % lower
+meets the comfort goal (:meth:`railride.active.evaluation.ActiveComparison.goal`: 40 % lower
 front-floor Sperling-weighted RMS within 3 kN RMS per actuator) and a diagnosis
 of the plain LQR: its own cost (:func:`railride.active.lqr.lqr_cost`, white
 noise) against the same cost under the track
@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from railride.active.lqr import INFORMATION, lqr_cost
-from railride.active.evaluation import comfort_goal, evaluate_controller, track_cost
+from railride.active.evaluation import ActiveComparison, evaluate_controller, track_cost
 from railride.active.tuning import design_controller
 from railride.active.problem import passive_design
 from railride.active.plants import actuated_plant  # noqa: E402
@@ -126,16 +126,15 @@ def main(argv=None):
     plot(designs, args.speed, fig_path)
     table = []
     for layout, label, ev, base, d in rows:
+        comparison = ActiveComparison(ev, base)
         entry = {"actuators": layout, "controller": ev.controller, "label": label, "parameter": ev.parameter,
                  "deflection_weight": d.problem.deflection_weight if d.problem is not None else None,
                  "information": INFORMATION[ev.controller],
                  **{k: v for k, v in ev.metrics().items() if not k.endswith("_m")},
-                 "z_front_ddot_sperling_change_percent":
-                     100 * (ev.sperling_rms["z_front_ddot"] / base.sperling_rms["z_front_ddot"] - 1),
-                 "theta_c_ddot_we_change_percent":
-                     100 * (ev.we_rms["theta_c_ddot"] / base.we_rms["theta_c_ddot"] - 1),
+                 "z_front_ddot_sperling_change_percent": comparison.change_pct("z_front_ddot_sperling_rms"),
+                 "theta_c_ddot_we_change_percent": comparison.change_pct("theta_c_ddot_we_rms"),
                  "z2_front_deflection_rms_m": ev.deflection_rms_m["z2_front"],
-                 "goal": comfort_goal(ev, base, args.max_force_rms)}
+                 "goal": comparison.goal(args.max_force_rms)}
         table.append(entry)
     met = {e["label"]: e["goal"]["met"] for e in table
            if e["actuators"] == "secondary-vertical" and e["controller"] != "passive"}

@@ -25,7 +25,7 @@ import sys
 
 import numpy as np
 
-from railride.active.evaluation import comfort_goal, evaluate_controller
+from railride.active.evaluation import ActiveComparison, evaluate_controller
 from railride.active.plants import ACTUATOR_LAYOUTS, actuated_plant
 from railride.active.problem import COSTS, FEEDBACK_STATES, passive_design, physical_state_shift
 from railride.active.tuning import design_controller
@@ -40,19 +40,18 @@ def comparison(track, speed, budget):
     for layout in ACTUATOR_LAYOUTS:
         plant = actuated_plant(HalfVehicle(), layout)
         passive = evaluate_controller(passive_design(plant), track, speed)
-        pm = passive.metrics()
         for cost in COSTS:
             for feedback in FEEDBACK_STATES:
                 d = design_controller(plant, "lqr", track, speed, budget, cost=cost, feedback=feedback)
                 a = evaluate_controller(d, track, speed)
-                am = a.metrics()
-                g = comfort_goal(a, passive, budget)
+                versus = ActiveComparison(a, passive)
+                g = versus.goal(budget)
                 rows.append({
                     "layout": layout, "cost": cost, "feedback": feedback, "rho": d.parameter,
                     "max_force_rms_n": max(a.actuator_force_rms_n),
                     "front_sperling_change_pct": g["change_percent"],
-                    "pitch_change_pct": 100 * (am["theta_c_ddot_rms"] / pm["theta_c_ddot_rms"] - 1),
-                    "pitch_we_change_pct": 100 * (am["theta_c_ddot_we_rms"] / pm["theta_c_ddot_we_rms"] - 1),
+                    "pitch_change_pct": versus.change_pct("theta_c_ddot_rms"),
+                    "pitch_we_change_pct": versus.change_pct("theta_c_ddot_we_rms"),
                     "goal_met": g["met"]})
     return rows
 

@@ -7,7 +7,7 @@ Layer 3 (uses analysis and below).
 from .._lazy import attach
 
 _EXPORTS = {
-    "evaluation": ['track_cost', 'RIDE_OUTPUTS', 'FLOOR_OUTPUTS', 'ActiveEvaluation', 'ActuatorForces', 'evaluate_controller', 'GOAL_REDUCTION_PERCENT', 'comfort_goal'],
+    "evaluation": ['track_cost', 'RIDE_OUTPUTS', 'FLOOR_OUTPUTS', 'ActiveEvaluation', 'ActuatorForces', 'evaluate_controller', 'GOAL_REDUCTION_PERCENT', 'comfort_goal', 'ActiveComparison', 'compare_with_passive', 'COMPARED_METRICS'],
     "h2": ['h2_lmi_gain', 'h2_lmi_design'],
     "lqg": ['ACCELEROMETER_NOISE', 'DEFLECTION_SENSOR_NOISE', 'lqg_design', 'sensor_noise_rms', 'DEFAULT_MEASUREMENTS'],
     "lqr": ['lqr_gain', 'lqr_design', 'resolve_cost', 'lqr_track_design', 'TRACK_VELOCITY_BANDWIDTH_HZ', 'INFORMATION', 'lqr_cost'],

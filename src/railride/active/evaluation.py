@@ -9,7 +9,7 @@ import numpy as np
 from .._errors import ControllerError
 from .problem import ControllerDesign, DEFLECTION_SCALE_M, DesignProblem, FORCE_SCALE_N, evaluation_outputs
 
-__all__ = ['track_cost', 'RIDE_OUTPUTS', 'FLOOR_OUTPUTS', 'ActiveEvaluation', 'ActuatorForces', 'evaluate_controller', 'GOAL_REDUCTION_PERCENT', 'comfort_goal']
+__all__ = ['track_cost', 'RIDE_OUTPUTS', 'FLOOR_OUTPUTS', 'ActiveEvaluation', 'ActuatorForces', 'evaluate_controller', 'GOAL_REDUCTION_PERCENT', 'comfort_goal', 'ActiveComparison', 'compare_with_passive', 'COMPARED_METRICS']
 
 
 
@@ -306,3 +306,158 @@ def comfort_goal(active: ActiveEvaluation, passive: ActiveEvaluation, max_force_
             "required_change_percent": -float(reduction_percent), "change_percent": change,
             "max_force_rms_n": float(max_force_rms), "force_within_budget": bool(within),
             "met": bool(within and change <= -reduction_percent)}
+
+
+
+# ------------------------------------------------------------ comparison
+#: Metrics of :meth:`ActiveEvaluation.metrics` shown in a comparison table, in order.
+COMPARED_METRICS = ("z_front_ddot_sperling_rms", "z_centre_ddot_sperling_rms", "z_rear_ddot_sperling_rms",
+                    "theta_c_ddot_we_rms", "z_front_ddot_sperling_wz", "theta_c_ddot_rms")
+
+
+def _is_changed_metric(key: str) -> bool:
+    """Metrics whose change enters ``change_percent``: weighted and unweighted acceleration RMS."""
+    return key.endswith("_sperling_rms") or key.endswith("_we_rms") or (key.endswith("_rms")
+                                                                          and bool(key.count("_ddot")))
+
+
+@dataclass(frozen=True)
+class ActiveComparison:
+    """An active closed loop against the passive vehicle: same plant, track and speed.
+
+    Attributes
+    ----------
+    active, passive : ActiveEvaluation
+        The two evaluations (:func:`evaluate_controller`).
+
+    Raises
+    ------
+    ControllerError
+        If the two are not of the same layout, track and speed, or
+        ``passive`` is not the passive vehicle.
+    """
+
+    active: ActiveEvaluation
+    passive: ActiveEvaluation
+
+    def __post_init__(self):
+        for name in ("active", "passive"):
+            if not isinstance(getattr(self, name), ActiveEvaluation):
+                raise ControllerError(f"{name}: expected an ActiveEvaluation, got "
+                                      f"{type(getattr(self, name)).__name__}")
+        a, p = self.active, self.passive
+        if (a.layout, a.track, a.speed_kmh) != (p.layout, p.track, p.speed_kmh):
+            raise ControllerError(
+                f"passive: expected an evaluation of the same layout, track and speed as active "
+                f"({a.layout}, {a.track}, {a.speed_kmh:g} km/h), got ({p.layout}, {p.track}, {p.speed_kmh:g} km/h)")
+        if p.controller != "passive":
+            raise ControllerError(f"passive: expected the passive vehicle's evaluation, got controller "
+                                  f"{p.controller!r}")
+
+    def change_pct(self, metric: str) -> float:
+        """Change of one metric against passive, ``100 (active / passive - 1)``. [%]
+
+        Parameters
+        ----------
+        metric : str
+            A key of :meth:`ActiveEvaluation.metrics` with a number, e.g.
+            ``"z_front_ddot_sperling_rms"``, ``"theta_c_ddot_rms"``.
+
+        Returns
+        -------
+        float
+
+        Raises
+        ------
+        ControllerError
+            For a key that is not a number of both evaluations.
+        """
+        pm, am = self.passive.metrics(), self.active.metrics()
+        if metric not in pm or metric not in am or not isinstance(pm[metric], float):
+            known = [k for k, v in pm.items() if isinstance(v, float) and k in am]
+            raise ControllerError(f"metric: {metric!r} is not a number of both evaluations; expected one of "
+                                  f"{', '.join(known)}")
+        return 100.0 * (am[metric] / pm[metric] - 1.0)
+
+    @property
+    def change_percent(self) -> dict:
+        """Change against passive of every acceleration RMS (Sperling, We, unweighted). [%]"""
+        pm, am = self.passive.metrics(), self.active.metrics()
+        return {o: 100.0 * (am[o] / pm[o] - 1.0) for o in pm if _is_changed_metric(o)}
+
+    @property
+    def floor_change_pct(self) -> float:
+        """Change of the front floor's Sperling-weighted RMS (the comfort goal's output). [%]"""
+        return self.change_pct("z_front_ddot_sperling_rms")
+
+    @property
+    def pitch_change_pct(self) -> float:
+        """Change of the unweighted body pitch acceleration RMS. [%]"""
+        return self.change_pct("theta_c_ddot_rms")
+
+    def goal(self, max_force_rms: float = 3000.0, reduction_percent: float = GOAL_REDUCTION_PERCENT,
+             output: str = "z_front_ddot") -> dict:
+        """The comfort goal of this comparison; see :func:`comfort_goal`.
+
+        Parameters
+        ----------
+        max_force_rms : float
+            Force budget per actuator. [N]
+        reduction_percent : float
+            Required reduction. [%]
+        output : str
+            One of :data:`RIDE_OUTPUTS`.
+
+        Returns
+        -------
+        dict
+        """
+        return comfort_goal(self.active, self.passive, max_force_rms, reduction_percent, output)
+
+    def to_dict(self) -> dict:
+        """JSON-ready ``controller``, ``actuators``, ``track``, ``speed_kmh``, ``passive``,
+        ``active`` (the metrics), ``change_percent`` [%] and ``actuator_force_rms_n`` [N]."""
+        a = self.active
+        return {"controller": a.controller, "actuators": a.layout, "track": a.track, "speed_kmh": a.speed_kmh,
+                "passive": self.passive.metrics(), "active": a.metrics(), "change_percent": self.change_percent,
+                "actuator_force_rms_n": list(a.actuator_force_rms_n)}
+
+    def table_lines(self) -> list:
+        """The comparison table: a header and one line per metric of :data:`COMPARED_METRICS` present."""
+        pm, am = self.passive.metrics(), self.active.metrics()
+        lines = [f"{'quantity':<34}{'passive':>12}{'active':>12}{'change %':>10}"]
+        for key in COMPARED_METRICS:
+            if key in pm and key in am:
+                lines.append(f"{key:<34}{pm[key]:>12.4g}{am[key]:>12.4g}{self.change_pct(key):>10.1f}")
+        return lines
+
+    def __str__(self):
+        a = self.active
+        forces = ", ".join(f"{f:.0f}" for f in a.actuator_force_rms_n)
+        return "\n".join([f"{a.controller} with {a.layout} actuators against passive, track {a.track}, "
+                          f"{a.speed_kmh:g} km/h", *self.table_lines(), f"actuator force RMS [N]: {forces}"])
+
+
+def compare_with_passive(design: ControllerDesign, track: str, speed_kmh: float,
+                         outputs=None) -> ActiveComparison:
+    """Evaluate a closed loop and the passive vehicle on its plant, and compare them.
+
+    Parameters
+    ----------
+    design : ControllerDesign
+        The active design.
+    track : str
+        Track spectrum name.
+    speed_kmh : float
+        Running speed. [km/h]
+    outputs : sequence of str, optional
+        As :func:`evaluate_controller` (both evaluations).
+
+    Returns
+    -------
+    ActiveComparison
+    """
+    from .problem import passive_design
+
+    passive = evaluate_controller(passive_design(design.plant), track, speed_kmh, outputs=outputs)
+    return ActiveComparison(evaluate_controller(design, track, speed_kmh, outputs=outputs), passive)

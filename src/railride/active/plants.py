@@ -40,8 +40,8 @@ import scipy.linalg
 
 from .._errors import ControllerError, ModelError
 from .._lti import marginal_split, reachable_basis
-from ..vehicle.model import FLOOR_POINTS, HalfVehicle
-from ..vehicle.suspension import DOFS, TRACK_INPUTS
+from ..vehicle.model import HalfVehicle, signal_name
+from ..vehicle.suspension import TRACK_INPUTS
 
 __all__ = [
     "ACTUATOR_LAYOUTS",
@@ -76,22 +76,6 @@ def force_input_name(element: str) -> str:
     return f"F_{element}"
 
 
-def _acceleration_coefficients(model: HalfVehicle, output: str) -> np.ndarray:
-    """Coefficients of ``q_ddot`` in a proper model output (zero for most)."""
-    ca = np.zeros(len(DOFS))
-    if output.endswith("_ddot"):
-        base = output[: -len("_ddot")]
-        if base in DOFS:
-            ca[DOFS.index(base)] = 1.0
-        elif output in FLOOR_POINTS:
-            ca[0], ca[2] = 1.0, FLOOR_POINTS[output] * model.params.l_c
-        else:  # pragma: no cover - guards against new acceleration outputs in model.py
-            raise ControllerError(
-                f"output {output!r}: an acceleration the actuated plant does not know how to "
-                f"form; expected a DOF acceleration or one of {', '.join(FLOOR_POINTS)}")
-    return ca
-
-
 @dataclass
 class ActuatedPlant:
     """State-space plant with track and actuator-force inputs.
@@ -122,6 +106,11 @@ class ActuatedPlant:
     removed_modes : numpy.ndarray
         Eigenvalues of the rigid-body (marginal) modes dropped because
         neither the track nor the actuators can excite them. [rad/s]
+    state_basis : numpy.ndarray or None
+        ``x_r = state_basis @ x``: the displacement realization's state
+        (``q``, ``v_q`` of :meth:`HalfVehicle.statespace`) from the plant's,
+        shape (2 (9 + N), nstates); None means the identity. Used to form
+        further model outputs (``floor@XI``) on the same states.
     """
 
     model: HalfVehicle
@@ -136,6 +125,7 @@ class ActuatedPlant:
     D_u: np.ndarray
     states: tuple
     removed_modes: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    state_basis: np.ndarray | None = None
 
     @property
     def force_inputs(self) -> tuple[str, ...]:
@@ -157,7 +147,9 @@ class ActuatedPlant:
         Parameters
         ----------
         outputs : str or sequence of str
-            Output names (:attr:`outputs`).
+            Output names (:attr:`outputs`), or any other output of the
+            model that is proper from the wheel displacements, such as
+            ``floor@XI`` (formed on the plant's states).
 
         Returns
         -------
@@ -171,14 +163,43 @@ class ActuatedPlant:
         """
         if isinstance(outputs, str):
             outputs = [outputs]
-        idx = []
+        outputs = list(outputs)
+        extra = [o for o in outputs if o not in self.outputs]
+        rows = {}
+        if extra:
+            rows = dict(zip(extra, zip(*self._extra_rows(extra))))
+        C, Dw, Du = [], [], []
         for o in outputs:
-            if o not in self.outputs:
-                raise ModelError(
-                    f"output {o!r}: not an output of the actuated plant (bogie accelerations "
-                    f"are improper from wheel displacements); expected one of {', '.join(self.outputs)}")
-            idx.append(self.outputs.index(o))
-        return self.C[idx], self.D_w[idx], self.D_u[idx]
+            if o in rows:
+                c, dw, du = rows[o]
+            else:
+                i = self.outputs.index(o)
+                c, dw, du = self.C[i], self.D_w[i], self.D_u[i]
+            C.append(c)
+            Dw.append(dw)
+            Du.append(du)
+        n, nw, nu = self.nstates, self.B_w.shape[1], self.B_u.shape[1]
+        return (np.array(C).reshape(len(outputs), n), np.array(Dw).reshape(len(outputs), nw),
+                np.array(Du).reshape(len(outputs), nu))
+
+    def _extra_rows(self, names):
+        """Rows of model outputs that are not in :attr:`outputs` (e.g. ``floor@3``)."""
+        bad = [o for o in names if not (isinstance(o, str) and self.model.has_output(o))]
+        if not bad:
+            try:
+                C, Dw, Du = _model_output_rows(self.model, self.actuators, names)
+            except ModelError:                     # improper from the wheel displacements
+                bad = [o for o in names if not self.model.is_proper(o, list(TRACK_INPUTS))]
+                if not bad:  # pragma: no cover - every other model error was checked above
+                    raise
+        if bad:
+            raise ModelError(
+                f"output {bad[0]!r}: not an output of the actuated plant (bogie accelerations "
+                f"are improper from wheel displacements); expected one of {', '.join(self.outputs)}, "
+                f"or floor@XI (XI in m from the body centre, positive towards bogie 1)")
+        if self.state_basis is not None:
+            C = C @ self.state_basis
+        return C, Dw, Du
 
     def statespace(self, outputs=None) -> control.StateSpace:
         """The plant as a named python-control system.
@@ -198,7 +219,7 @@ class ActuatedPlant:
         C, Dw, Du = self.output_matrices(outputs)
         return control.ss(self.A, np.hstack([self.B_w, self.B_u]), C, np.hstack([Dw, Du]),
                           states=list(self.states), inputs=list(TRACK_INPUTS) + list(self.force_inputs),
-                          outputs=outputs, name=f"plant_{self.layout}")
+                          outputs=[signal_name(o) for o in outputs], name=f"plant_{self.layout}")
 
 
 def actuated_plant(model: HalfVehicle | None = None, layout: str = "secondary-vertical") -> ActuatedPlant:
@@ -237,31 +258,55 @@ def actuated_plant(model: HalfVehicle | None = None, layout: str = "secondary-ve
         raise ControllerError(
             f"actuators: unknown layout {layout!r}; expected one of {', '.join(ACTUATOR_LAYOUTS)}")
     actuators = ACTUATOR_LAYOUTS[layout]
-    by_name = {e.name: e for e in model.elements}
-    A_F = np.column_stack([by_name[e].a for e in actuators])          # (9, n_act)
     passive = model.statespace(inputs=list(TRACK_INPUTS), input_form="displacement")
     A, B_w = np.asarray(passive.A), np.asarray(passive.B)
-    C_p, D_p = np.asarray(passive.C), np.asarray(passive.D)
     names = list(passive.output_labels)
-    n = len(DOFS)
-    Minv_AF = np.linalg.solve(model.M, -A_F)                           # q_ddot per unit force
-    B_u = np.vstack([np.zeros((n, len(actuators))), Minv_AF])
-    Ca = np.array([_acceleration_coefficients(model, o) for o in names])
-    D_u = Ca @ Minv_AF
-    na = len(actuators)
+    C_p, D_p, D_pu = _model_output_rows(model, actuators, names)
+    B_u = np.vstack([np.zeros((len(model.dofs), len(actuators))), _force_accelerations(model, actuators)])
+    na, nx = len(actuators), A.shape[0]
     outputs = names + [f"actuator_force_{e}" for e in actuators]
-    C = np.vstack([C_p, np.zeros((na, A.shape[0]))])
+    C = np.vstack([C_p, np.zeros((na, nx))])
     D_w = np.vstack([D_p, np.zeros((na, len(TRACK_INPUTS)))])
-    D_u = np.vstack([D_u, np.eye(na)])
+    D_u = np.vstack([D_pu, np.eye(na)])
     states = tuple(passive.state_labels)
 
-    # Drop rigid-body modes that no input can excite (exact for every output).
-    A, B, C, removed, reduced = remove_unreachable_marginal_modes(A, np.hstack([B_w, B_u]), C)
+    # Drop rigid-body modes that no input can excite (exact for every output). With the identity as
+    # the output matrix the reduction returns the basis x = R xi of the kept coordinates (C R is
+    # then the reduced C, and further outputs can be formed later).
+    A, B, basis, removed, reduced = remove_unreachable_marginal_modes(A, np.hstack([B_w, B_u]), np.eye(nx))
+    if reduced:
+        C = C @ basis
     B_w, B_u = B[:, :len(TRACK_INPUTS)], B[:, len(TRACK_INPUTS):]
     if reduced:
         states = tuple(f"mode_{i}" for i in range(A.shape[0]))
     return ActuatedPlant(model, layout, actuators, A, B_w, B_u, tuple(outputs), C, D_w, D_u,
-                         states, removed)
+                         states, removed, basis if reduced else None)
+
+
+def _force_accelerations(model: HalfVehicle, actuators) -> np.ndarray:
+    """``q_ddot`` per unit actuator force, ``-M^-1 A_F``, shape (9 + N, n_act). [1/kg ...]
+
+    ``A_F`` holds the actuated elements' deflection vectors, the coupling the
+    passive model is assembled from: with a flexible car body they carry the
+    bending columns (``-phi_n(+/-l_c)`` for the vertical elements,
+    ``h_2c phi_n'(+/-l_c)`` for the secondary longitudinal links), so the
+    actuator forces drive the bending modes through the same vectors.
+    """
+    by_name = {e.name: e for e in model.elements}
+    A_F = np.column_stack([by_name[e].a for e in actuators])
+    return np.linalg.solve(model.M, -A_F)
+
+
+def _model_output_rows(model: HalfVehicle, actuators, names):
+    """``(C, D_w, D_u)`` of model outputs in the displacement realization's coordinates.
+
+    ``D_u`` is the force's direct part: the output's coefficients of
+    ``q_ddot`` (the model's own output rows, so a floor point includes the
+    bending modes) times :func:`_force_accelerations`.
+    """
+    sys = model.statespace(inputs=list(TRACK_INPUTS), outputs=list(names), input_form="displacement")
+    Ca = model.output_matrices(list(names), list(TRACK_INPUTS))[2]
+    return np.asarray(sys.C), np.asarray(sys.D), Ca @ _force_accelerations(model, actuators)
 
 
 def remove_unreachable_marginal_modes(A, B, C):

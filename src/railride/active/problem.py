@@ -85,7 +85,12 @@ def default_performance(plant: ActuatedPlant) -> dict[str, float]:
 #:     Unweighted body accelerations: ``z_c_ddot`` (weight 1) and
 #:     ``l_c * theta_c_ddot`` (weight ``l_c^2`` on ``theta_c_ddot``) for
 #:     vertical actuators; ``l_c * theta_c_ddot`` alone for longitudinal ones.
-#:     No weighting-filter states.
+#:     No weighting-filter states. With a flexible car body the heave term
+#:     is the centre floor ``z_centre_ddot`` (``z_c_ddot`` plus the bending
+#:     modes at the centre; the same row as ``z_c_ddot`` for a rigid body),
+#:     and ``theta_c_ddot`` stays the rigid pitch (the mass-weighted mean
+#:     rotation), so modes with a node at the centre (the antisymmetric
+#:     ones) are not penalised by this cost.
 #: ``"sperling-weighted"``
 #:     :func:`default_performance` through Sperling's vertical weighting
 #:     (floor accelerations at front, centre and rear for vertical
@@ -93,7 +98,8 @@ def default_performance(plant: ActuatedPlant) -> dict[str, float]:
 #:     filter states in the design state.
 COSTS = {
     "body-acceleration": ("unweighted body accelerations z_c_ddot and l_c*theta_c_ddot "
-                          "(l_c*theta_c_ddot only for longitudinal actuators)", None),
+                          "(l_c*theta_c_ddot only for longitudinal actuators; with a flexible car body "
+                          "the centre floor z_centre_ddot, bending included, instead of z_c_ddot)", None),
     "sperling-weighted": ("floor accelerations (l_c*theta_c_ddot for longitudinal actuators) through "
                           "Sperling's vertical weighting", "sperling-vertical"),
 }
@@ -136,7 +142,8 @@ def cost_performance(plant: ActuatedPlant, cost: str = DEFAULT_COST) -> tuple[di
         return default_performance(plant), COSTS[cost][1]
     l_c = plant.model.params.l_c
     if plant.layout == "secondary-vertical":
-        return {"z_c_ddot": 1.0, "theta_c_ddot": l_c ** 2}, None
+        heave = "z_c_ddot" if plant.model.params.car_body is None else "z_centre_ddot"
+        return {heave: 1.0, "theta_c_ddot": l_c ** 2}, None
     return {"theta_c_ddot": l_c ** 2}, None
 
 
@@ -149,7 +156,8 @@ def physical_state_shift(plant: ActuatedPlant) -> np.ndarray:
     (measured displacements and velocities, no track information) is
     ``F = -K (x + S z_w)``. ``S`` comes from the plant's own displacement and
     velocity outputs (``y = C x + D_w z_w``): ``S = C^+ D_w``, exact because
-    those 18 rows have full column rank.
+    those 2 (9 + N) rows (every DOF, bending modes included) have full
+    column rank.
 
     Parameters
     ----------
@@ -161,9 +169,8 @@ def physical_state_shift(plant: ActuatedPlant) -> np.ndarray:
         ``S``, shape ``(plant.nstates, 4)``. [1/s for velocity states, 0 for
         displacements]
     """
-    from ..vehicle.suspension import DOFS
-
-    Cs, Dws, _ = plant.output_matrices(list(DOFS) + [f"{d}_dot" for d in DOFS])
+    dofs = plant.model.dofs
+    Cs, Dws, _ = plant.output_matrices(list(dofs) + [f"{d}_dot" for d in dofs])
     return np.linalg.lstsq(Cs, Dws, rcond=None)[0]
 
 

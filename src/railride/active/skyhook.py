@@ -18,9 +18,12 @@ def skyhook_design(plant: ActuatedPlant, c_sky: float) -> ControllerDesign:
     absolute vertical velocity at its attachment (the bogie pivot).
 
     Only for ``secondary-vertical`` actuators: the body point above a pivot
-    moves by ``z_c +/- l_c theta_c``, so ``F_front = -c_sky (z_c_dot + l_c
-    theta_c_dot)`` and ``F_rear = -c_sky (z_c_dot - l_c theta_c_dot)`` (an
-    upward force on the body for positive F). Longitudinal actuators have no
+    moves by ``z_c +/- l_c theta_c`` (plus ``sum phi_n(+/-l_c) q_n`` with a
+    flexible car body), so ``F_front = -c_sky (z_c_dot + l_c theta_c_dot +
+    sum phi_n(l_c) q_n_dot)`` and ``F_rear = -c_sky (z_c_dot - l_c
+    theta_c_dot + sum phi_n(-l_c) q_n_dot)`` (an upward force on the body for
+    positive F). The combination is read from the actuated element's
+    deflection vector, the coupling the model is assembled from. Longitudinal actuators have no
     vertical "sky" to hook to (the absolute longitudinal velocity is the
     running speed), so they are refused.
 
@@ -29,6 +32,10 @@ def skyhook_design(plant: ActuatedPlant, c_sky: float) -> ControllerDesign:
     plant : ActuatedPlant
     c_sky : float
         Skyhook damping per actuator, >= 0. [N s/m]
+
+    Returns
+    -------
+    ControllerDesign
 
     Raises
     ------
@@ -41,10 +48,28 @@ def skyhook_design(plant: ActuatedPlant, c_sky: float) -> ControllerDesign:
             f"body velocity at the pivots); got layout {plant.layout!r}")
     if not (isinstance(c_sky, (int, float)) and math.isfinite(c_sky) and c_sky >= 0):
         raise ControllerError(f"c_sky: expected a finite number >= 0 [N s/m], got {c_sky!r}")
-    lc = plant.model.params.l_c
-    Cv, Dvw, Dvu = plant.output_matrices(["z_c_dot", "theta_c_dot"])
-    if np.any(Dvw) or np.any(Dvu):  # pragma: no cover - body velocities are states in the model
-        raise ControllerError("skyhook: body velocities have a feedthrough; expected none")
-    K = c_sky * np.vstack([Cv[0] + lc * Cv[1], Cv[0] - lc * Cv[1]])
+    K = c_sky * np.vstack([_pivot_velocity_row(plant, e) for e in plant.actuators])
     return ControllerDesign("skyhook", plant, _state_feedback_loop(plant, None, K, "skyhook"), K,
                             None, float(c_sky))
+
+
+def _pivot_velocity_row(plant: ActuatedPlant, element: str) -> np.ndarray:
+    """Row ``r`` with the body's absolute vertical velocity at ``element``'s pivot ``= r x``.
+
+    The element's deflection is ``d = a . q`` with ``a`` = (bogie part) minus
+    (body pivot displacement): the body part of ``-a`` is the pivot's
+    displacement on the body's DOFs (``z_c +/- l_c theta_c + sum
+    phi_n(+/-l_c) q_n``), so its velocity is that combination of the body's
+    DOF velocities, which are plant outputs without feedthrough.
+    """
+    model = plant.model
+    a = {e.name: e for e in model.elements}[element].a
+    body = [i for i, d in enumerate(model.dofs) if d.endswith("_c") or d.startswith("bending_")]
+    terms = [(model.dofs[i], -a[i]) for i in body if a[i] != 0.0]
+    Cv, Dvw, Dvu = plant.output_matrices([f"{d}_dot" for d, _ in terms])
+    if np.any(Dvw) or np.any(Dvu):  # pragma: no cover - body velocities are states in the model
+        raise ControllerError("skyhook: body velocities have a feedthrough; expected none")
+    row = 0.0
+    for (_, coef), cv in zip(terms, Cv):
+        row = row + coef * cv
+    return row

@@ -55,10 +55,14 @@ def register(subparsers) -> None:
 
 def run(args) -> dict:
     """Design, evaluate and return the JSON-ready result."""
-    from ..active.evaluation import comfort_goal, evaluate_controller
+    return _compute(args)[0]
+
+
+def _compute(args):
+    """``(result, comparison)``: the JSON-ready result and the library's ActiveComparison."""
+    from ..active.evaluation import compare_with_passive
     from ..active.lqr import INFORMATION
     from ..active.plants import actuated_plant
-    from ..active.problem import passive_design
     from ..active.tuning import design_controller
 
     if not (math.isfinite(args.speed_kmh) and args.speed_kmh > 0):
@@ -80,11 +84,8 @@ def run(args) -> dict:
         options["feedback"] = args.feedback
     design = design_controller(plant, args.controller, args.track, args.speed_kmh,
                                args.max_force_rms, cost=args.cost, **options)
-    passive = evaluate_controller(passive_design(plant), args.track, args.speed_kmh)
-    active = evaluate_controller(design, args.track, args.speed_kmh)
-    pm, am = passive.metrics(), active.metrics()
-    change = {o: 100.0 * (am[o] / pm[o] - 1.0) for o in pm
-              if o.endswith("_sperling_rms") or o.endswith("_we_rms") or (o.endswith("_rms") and o.count("_ddot"))}
+    comparison = compare_with_passive(design, args.track, args.speed_kmh)
+    compared = comparison.to_dict()
     result = {
         "controller": design.controller,
         "actuators": plant.layout,
@@ -93,40 +94,35 @@ def run(args) -> dict:
         "max_force_rms_n": args.max_force_rms,
         "parameter": design.parameter,
         "parameter_name": "c_sky_n_s_per_m" if design.controller == "skyhook" else "rho",
-        "passive": pm,
-        "active": am,
-        "change_percent": change,
-        "actuator_force_rms_n": active.actuator_force_rms_n,
-        "closed_loop_max_real_pole": active.max_real_pole,
+        "passive": compared["passive"],
+        "active": compared["active"],
+        "change_percent": compared["change_percent"],
+        "actuator_force_rms_n": compared["actuator_force_rms_n"],
+        "closed_loop_max_real_pole": comparison.active.max_real_pole,
         "removed_modes": len(plant.removed_modes),
         "information": INFORMATION[design.controller],
         "cost": design.info.get("cost"),
         "feedback": design.info.get("feedback", "physical" if design.controller == "skyhook" else None),
-        "goal": comfort_goal(active, passive, args.max_force_rms),
+        "goal": comparison.goal(args.max_force_rms),
     }
     if design.controller == "lqr-track":
         result["velocity_bandwidth_hz"] = design.info["velocity_bandwidth_hz"]
     if design.controller == "h2-lmi":
         result["lmi"] = {k: design.info[k] for k in ("lmi_objective", "lqr_objective", "gain_difference")}
-    return result
+    return result, comparison
 
 
 def handler(args) -> int:
-    result = run(args)
+    result, comparison = _compute(args)
     if args.json:
         emit_json(result)
         return 0
-    pm, am = result["passive"], result["active"]
     print(f"{result['controller']} with {result['actuators']} actuators, track {result['track']}, "
           f"{result['speed_kmh']:g} km/h, budget {result['max_force_rms_n']:g} N RMS "
           f"({result['parameter_name']} = {result['parameter']:.4g})")
     if result["cost"]:
         print(f"cost: {result['cost']}" + (f", feedback on the {result['feedback']} state" if result["feedback"] else ""))
-    print(f"{'quantity':<34}{'passive':>12}{'active':>12}{'change %':>10}")
-    for key in ("z_front_ddot_sperling_rms", "z_centre_ddot_sperling_rms", "z_rear_ddot_sperling_rms",
-                "theta_c_ddot_we_rms", "z_front_ddot_sperling_wz", "theta_c_ddot_rms"):
-        ch = 100.0 * (am[key] / pm[key] - 1.0)
-        print(f"{key:<34}{pm[key]:>12.4g}{am[key]:>12.4g}{ch:>10.1f}")
+    print("\n".join(comparison.table_lines()))
     forces = ", ".join(f"{f:.0f}" for f in result["actuator_force_rms_n"])
     print(f"actuator force RMS [N]: {forces}")
     print(f"closed-loop max real pole [1/s]: {result['closed_loop_max_real_pole']:.4g}")

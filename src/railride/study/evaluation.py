@@ -316,7 +316,7 @@ def _comparisons(study: Study, comfort: list) -> list:
 
 
 def _active(study: Study, params, progress) -> list:
-    from ..active.evaluation import evaluate_controller
+    from ..active.evaluation import ActiveComparison, evaluate_controller
     from ..active.plants import actuated_plant
     from ..active.problem import passive_design
     from ..active.tuning import design_controller
@@ -324,11 +324,7 @@ def _active(study: Study, params, progress) -> list:
 
     spec = study.active
     track, speed = study.case.tracks[0], study.case.speeds_kmh[0]
-    if params.car_body is not None:
-        note = ("not designed: the actuated plants model the rigid car body only (the bending modes are not in "
-                "the active-suspension plants yet)")
-        return [ActiveResult(lay, c, None, None, None, None, note) for lay in spec.layouts for c in spec.controllers]
-    model = HalfVehicle(params, study.formulation)
+    model = HalfVehicle(params, study.formulation)      # rigid or with its car body's bending modes
     out = []
     for layout in spec.layouts:
         try:
@@ -338,7 +334,6 @@ def _active(study: Study, params, progress) -> list:
             continue
         shown = ("z_front_ddot", "theta_c_ddot")          # what the report shows
         base = evaluate_controller(passive_design(plant), track, speed, outputs=shown)
-        f0, p0 = base.sperling_rms["z_front_ddot"], base.rms["theta_c_ddot"]
         runs = [(c, c, None) for c in spec.controllers]
         if "lqr" in spec.controllers and layout == "secondary-vertical":
             # the LQR's default cost (body accelerations) beside the Sperling-weighted one
@@ -352,8 +347,9 @@ def _active(study: Study, params, progress) -> list:
             except ControllerError as exc:
                 out.append(ActiveResult(layout, label, None, base, None, None, f"not designed: {exc}"))
                 continue
-            f1, p1 = ev.sperling_rms["z_front_ddot"], ev.rms["theta_c_ddot"]
-            out.append(ActiveResult(layout, label, ev, base, 100 * (f1 / f0 - 1), 100 * (p1 / p0 - 1)))
+            comparison = ActiveComparison(ev, base)
+            out.append(ActiveResult(layout, label, ev, base, comparison.floor_change_pct,
+                                    comparison.pitch_change_pct))
             if progress:
                 progress("active", f"{layout} {c}")
     return out
