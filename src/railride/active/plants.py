@@ -15,6 +15,14 @@ displacement input form with the vertical wheel inputs ``z_w1..z_w4`` (see
 not outputs of the plant (they are improper from wheel displacements); body
 accelerations, displacements, velocities and deflections are.
 
+Flexible car body: ``q`` holds the bending coordinates ``bending_1..N`` after
+the nine rigid DOFs, and ``a`` the elements' bending columns (``-phi_n(+/-l_c)``
+for the secondary vertical elements, ``h_2c phi_n'(+/-l_c)`` for the secondary
+longitudinal links): the very vectors the passive model is assembled from, so
+an actuator at a pivot drives the bending modes exactly as the suspension
+element beside it does. The direct terms of the acceleration outputs come
+from the model's own output rows (a floor point includes the bending modes).
+
 Layouts (:data:`ACTUATOR_LAYOUTS`)
     ``secondary-vertical``: a force pair between each bogie and the body at
     its pivot (deflections ``z2_front``, ``z2_rear``).

@@ -210,7 +210,11 @@ def vehicle_from_args(args) -> VehicleParameters:
 
 
 def rigid_vehicle_from_args(args, command: str) -> VehicleParameters:
-    """:func:`vehicle_from_args`, refusing a flexible car body (engines not ready for it)."""
+    """:func:`vehicle_from_args`, refusing a flexible car body (engines not ready for it).
+
+    Deprecated: no command uses it any more (``lqr`` takes a flexible car body);
+    kept for code that imported it. Use :func:`vehicle_from_args`.
+    """
     params = vehicle_from_args(args)
     if params.car_body is not None:
         raise ParameterError(

@@ -8,7 +8,9 @@ information the controller uses (``information``), the cost of the design
 front floor's Sperling-weighted acceleration RMS is at least
 :data:`railride.active.GOAL_REDUCTION_PERCENT` lower than passive within the force budget
 (the active-suspension comfort goal, stated for secondary vertical actuators, ERRI low,
-120 km/h, 3 kN; evaluated for whatever case is run).
+120 km/h, 3 kN; evaluated for whatever case is run). The comparison with passive is the
+library's :class:`railride.active.evaluation.ActiveComparison`. A flexible car body
+(``--bending``, ``[car_body]``, ``--mode-shapes``) is taken: the plants carry its bending modes.
 """
 
 from __future__ import annotations
@@ -42,7 +44,8 @@ def register(subparsers) -> None:
                                       f"(default {TRACK_VELOCITY_BANDWIDTH_HZ:g})")
     p.add_argument("--cost", choices=tuple(COSTS), default=None,
                    help="LQR / H2-LMI cost: 'body-acceleration' (default: unweighted z_c_ddot and "
-                        "l_c*theta_c_ddot) or 'sperling-weighted' (Sperling-weighted floor accelerations); "
+                        "l_c*theta_c_ddot; the centre floor z_centre_ddot instead of z_c_ddot with a flexible "
+                        "car body) or 'sperling-weighted' (Sperling-weighted floor accelerations); "
                         "lqr-track and lqg use 'sperling-weighted'")
     p.add_argument("--feedback", choices=FEEDBACK_STATES, default=None,
                    help="lqr only: gain on the 'physical' state (default) or on the displacement-input "

@@ -53,8 +53,7 @@ def _section_assumptions(ctx, res):
                 f"({', '.join(f'{f:g}' for f in body.bending_frequencies)} Hz, "
                 + ("FE mode shapes" if body.mode_shapes is not None else "uniform free-free beam")
                 + ") and two rigid bogies")
-        flex = ("no shear, rotary inertia or longitudinal flexibility of the car body, no bogie flexibility; "
-                "the active-suspension plants are rigid-body only")
+        flex = "no shear, rotary inertia or longitudinal flexibility of the car body, no bogie flexibility"
     return [_heading(ctx, "Assumptions and method"),
             _p(ctx, f"<b>Model.</b> A linear model in the vertical-longitudinal plane: {what}; linear springs "
                     "and viscous dampers in the primary and secondary suspension, vertical and longitudinal; "
