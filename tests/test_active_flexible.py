@@ -296,10 +296,9 @@ def _beam_csv(path, L, m_c, n_pts=201):
     path.write_text("# beam shape, unit modal mass\nxi [m],mode_1 [1/sqrt(kg)]\n" + "\n".join(rows) + "\n")
 
 
-def test_lqr_cli_on_a_flexible_vehicle(capsys, tmp_path):
+def test_lqr_cli_on_a_flexible_vehicle(capsys):
     # railride lqr --bending 9 --bending-damping 0.02: the JSON has the rigid run's keys, the passive
     # centre floor is the passive flexible model's (covariance engine, 2e-4), and the budget binds.
-    p = rr.VehicleParameters()
     flags = _cli_json(capsys, "--actuators", "secondary-vertical", "--bending", "9", "--bending-damping", "0.02")
     rigid_keys = {"controller", "actuators", "track", "speed_kmh", "max_force_rms_n", "parameter", "parameter_name",
                   "passive", "active", "change_percent", "actuator_force_rms_n", "closed_loop_max_real_pole",

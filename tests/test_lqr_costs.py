@@ -45,30 +45,38 @@ def test_physical_state_shift_is_the_primary_damper_term(vertical):
     np.testing.assert_allclose(S, expected, rtol=1e-12, atol=1e-12)
 
 
-def test_physical_feedback_matches_an_independent_velocity_form_loop(vertical):
+@pytest.mark.parametrize("bending_hz", [None, 9.0])
+def test_physical_feedback_matches_an_independent_velocity_form_loop(vertical, bending_hz):
     # Independent route: the model's velocity-input form, whose states are the
     # physical q, q_dot and the wheel displacements (inputs: wheel velocities).
     # F = -K [q; q_dot] closes the loop there; the response to the wheel
     # displacement is the response to its velocity times j w. Tolerance 1e-8
     # relative: two double-precision realizations of the same rational function.
+    # Rigid, and with a 9 Hz bending mode (q holds bending_1; the centre floor sees it).
+    from railride.vehicle.car_body import CarBody
+
+    m = HalfVehicle() if bending_hz is None else \
+        HalfVehicle(VehicleParameters().replace(car_body=CarBody([bending_hz], 0.02)))
+    if bending_hz is not None:
+        vertical = actuated_plant(m, "secondary-vertical")
     d = lqr_design(vertical, rho=1e-3)            # body-acceleration: no filter states
     K = d.gain
-    assert K.shape == (2, 18)
-    m = HalfVehicle()
-    out = "z_front_ddot"
-    v = m.statespace(inputs=["z_w1", "z_w2", "z_w3", "z_w4"], outputs=[out], input_form="velocity")
-    A, B, C, D = (np.asarray(x) for x in (v.A, v.B, v.C, v.D))
-    Bu = np.vstack([vertical.B_u, np.zeros((4, 2))])         # force input: physical q_ddot rows
-    _, _, Du = vertical.output_matrices([out])               # acceleration per newton
-    Kv = np.hstack([K, np.zeros((2, 4))])
-    Acl, Ccl = A - Bu @ Kv, C - Du @ Kv
-    cl = d.closed_loop
-    i = list(cl.output_labels).index(out)
-    for f in (0.3, 0.9, 1.7, 6.0, 11.0):
-        s = 2j * np.pi * f
-        Hv = Ccl @ np.linalg.solve(s * np.eye(A.shape[0]) - Acl, B) + D
-        H = np.asarray(cl(s))[i]
-        np.testing.assert_allclose(H, (Hv * s)[0], rtol=1e-8)
+    n = len(m.dofs)
+    assert K.shape == (2, 2 * n)
+    for out in ("z_front_ddot", "z_centre_ddot"):
+        v = m.statespace(inputs=["z_w1", "z_w2", "z_w3", "z_w4"], outputs=[out], input_form="velocity")
+        A, B, C, D = (np.asarray(x) for x in (v.A, v.B, v.C, v.D))
+        Bu = np.vstack([vertical.B_u, np.zeros((4, 2))])         # force input: physical q_ddot rows
+        _, _, Du = vertical.output_matrices([out])               # acceleration per newton
+        Kv = np.hstack([K, np.zeros((2, 4))])
+        Acl, Ccl = A - Bu @ Kv, C - Du @ Kv
+        cl = d.closed_loop
+        i = list(cl.output_labels).index(out)
+        for f in (0.3, 0.9, 1.7, 6.0, 9.0, 11.0):
+            s = 2j * np.pi * f
+            Hv = Ccl @ np.linalg.solve(s * np.eye(A.shape[0]) - Acl, B) + D
+            H = np.asarray(cl(s))[i]
+            np.testing.assert_allclose(H, (Hv * s)[0], rtol=1e-8)
     # the realization-state loop is a different controller (hidden z_w feedforward)
     Hr = np.asarray(lqr_design(vertical, rho=1e-3, feedback="realization").closed_loop(2j * np.pi * 6.0))[i]
     assert np.max(np.abs(Hr - np.asarray(cl(2j * np.pi * 6.0))[i])) > 1e-3 * np.max(np.abs(Hr))
