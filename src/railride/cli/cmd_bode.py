@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from .._errors import TrackError
-from ._common import (add_frequency_grid_options, add_json_option, add_vehicle_options, atomic_output,
-                      check_figure_path, emit_json, frequency_grid_from_args, parse_float)
-from .cmd_ride import add_design_options, designs_from_args
+from ._common import add_frequency_grid_options, atomic_output, emit_json, frequency_grid_from_args, parse_float
+from ._options import add_response_options, designs_from_args, figure_from_args
 
 __all__ = ["register", "run"]
 
@@ -16,10 +15,10 @@ def register(sub):
 
     p = sub.add_parser(
         "bode", help="magnitude and phase from a wheel input (or the coherent track) to an output",
-        description="Frequency response (exact direct solve) from one wheel input, or from the "
-                    "coherent four-wheel track input at --speed (sum_i H_i exp(-j w tau_i)), to an "
-                    "output; several designs (--compare) on one figure; the modes are marked at "
-                    "their undamped natural frequencies (dotted) and damped frequencies (ticks).")
+        description="""Frequency response (exact direct solve) from one wheel input, or from the coherent
+            four-wheel track input at --speed (sum_i H_i exp(-j w tau_i)), to an output; several designs
+            (--compare) on one figure; the modes are marked at their undamped natural frequencies
+            (dotted) and damped frequencies (ticks).""")
     p.add_argument("--wheel", "--input", dest="input", default="z_w1", metavar="I",
                    choices=(*WHEEL_INPUTS, "track"),
                    help="excited wheel z_w1..z_w4, x_w1..x_w4, or 'track' (default z_w1)"
@@ -29,18 +28,14 @@ def register(sub):
     p.add_argument("--weighting", metavar="W", type=parse_weighting,
                    help="multiply a frequency weighting onto the output ('none': unweighted, default)")
     add_frequency_grid_options(p)
-    p.add_argument("--out", metavar="FILE.png|.pdf", help="figure file")
-    add_design_options(p)
-    add_vehicle_options(p)
-    add_json_option(p)
+    add_response_options(p, compare=True)
     p.set_defaults(func=run)
 
 
 def run(args):
     from ..analysis.frequency_response import transmissibility
 
-    if args.out:
-        check_figure_path(args.out, "--out")
+    figure_from_args(args)
     f = frequency_grid_from_args(args)
     if args.input == "track" and args.speed is None:
         raise TrackError("--speed: --wheel track needs a speed > 0 km/h")

@@ -5,14 +5,13 @@ from ._common import add_json_option, add_vehicle_options, emit_json, model_from
 
 def register(sub):
     p = sub.add_parser("modes", help="modal table: frequency [Hz], damping ratio, dominant DOF",
-                       description="Modes: rigid-body (zero longitudinal weights; frequency 0), then "
-                                   "oscillatory ones by frequency |lambda|/(2 pi) [Hz] with damping ratio "
-                                   "-Re(lambda)/|lambda|, then overdamped real roots with their time "
-                                   "constant -1/lambda [s] (no frequency). Dominant DOF by modal kinetic "
-                                   "energy; DOFs that tie (shares within 0.01) are all listed, e.g. "
-                                   "'z_b1 = z_b2'. JSON keys per mode: frequency_hz, damping_ratio, "
-                                   "dominant_dof, dominant_dofs, label, kind, time_constant_s, "
-                                   "eigenvalue_real, eigenvalue_imag.")
+                       description="""Modes: rigid-body (zero longitudinal weights; frequency 0), then
+                           oscillatory ones by frequency |lambda|/(2 pi) [Hz] with damping ratio
+                           -Re(lambda)/|lambda|, then overdamped real roots with their time constant
+                           -1/lambda [s] (no frequency). Dominant DOF by modal kinetic energy; DOFs that
+                           tie (shares within 0.01) are all listed, e.g. 'z_b1 = z_b2'. JSON keys per
+                           mode: frequency_hz, damping_ratio, dominant_dof, dominant_dofs, label, kind,
+                           time_constant_s, eigenvalue_real, eigenvalue_imag.""")
     add_vehicle_options(p)
     add_json_option(p)
     p.set_defaults(func=run)

@@ -6,7 +6,7 @@ from .._errors import OptimizationError, ParameterError
 from ._choices import MEASURE_UNITS, OBJECTIVES, VARIABLES
 from ._common import (Progress, add_json_option, add_vehicle_options, atomic_output, emit_json, parse_float,
                       vehicle_from_args)
-from .cmd_sweep import add_case_options, add_executor_options, executor_from_args, plot_format
+from ._options import add_case_options, add_executor_options, executor_from_args, plot_format
 
 __all__ = ["register", "run"]
 

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from ._common import (add_frequency_grid_options, add_json_option, add_vehicle_options, atomic_output,
-                      check_figure_path, emit_json, frequency_grid_from_args)
-from .cmd_ride import (add_design_options, add_track_options, designs_from_args, speeds_from_args,
-                       track_from_args)
+from ._common import add_frequency_grid_options, atomic_output, emit_json, frequency_grid_from_args
+from ._options import (add_response_options, add_track_options, designs_from_args, figure_from_args,
+                       track_and_speeds_from_args)
 
 __all__ = ["register", "run"]
 
@@ -15,20 +14,16 @@ def register(sub):
 
     p = sub.add_parser(
         "psd", help="one-sided PSD of an output on a random track (weighted and unweighted)",
-        description="One-sided PSD [unit^2/Hz] of an output under a stationary random track, the "
-                    "four wheels combined coherently. Several designs (--compare) or speeds "
-                    "(--speeds) go on one figure; with --weighting the weighted PSD is solid and "
-                    "the unweighted one dashed. The RMS in the legend comes from the integration "
-                    "engine of 'railride ride'.")
+        description="""One-sided PSD [unit^2/Hz] of an output under a stationary random track, the four
+            wheels combined coherently. Several designs (--compare) or speeds (--speeds) go on one
+            figure; with --weighting the weighted PSD is solid and the unweighted one dashed. The RMS
+            in the legend comes from the integration engine of 'railride ride'.""")
     add_track_options(p)
     p.add_argument("--output", required=True, metavar="O", help="model output, e.g. theta_c_ddot")
     p.add_argument("--weighting", metavar="W", type=parse_weighting,
                    help="frequency weighting, e.g. We ('none': unweighted, default)")
     add_frequency_grid_options(p, "plotted ")
-    p.add_argument("--out", metavar="FILE.png|.pdf", help="figure file")
-    add_design_options(p)
-    add_vehicle_options(p)
-    add_json_option(p)
+    add_response_options(p, compare=True)
     p.set_defaults(func=run)
 
 
@@ -37,11 +32,9 @@ def run(args):
     from ..analysis.random_response import output_psd
     from ..comfort.naming import comfort_indices, index_label
 
-    if args.out:
-        check_figure_path(args.out, "--out")
+    figure_from_args(args)
     f = frequency_grid_from_args(args)
-    track = track_from_args(args)
-    speeds = speeds_from_args(args)
+    track, speeds = track_and_speeds_from_args(args)
     designs = designs_from_args(args)
     results = []
     for label, model in designs:

@@ -3,52 +3,11 @@
 from __future__ import annotations
 
 from .._errors import ParameterError
-from .._executors import add_executor_arguments
-from .._executors import executor_from_args as _executor_from_args
-from ._choices import CASES, WHEEL_INPUTS
 from ._common import (Progress, add_json_option, add_vehicle_options, atomic_output, emit_json,
                       parse_float, parse_range, check_grid_cells, vehicle_from_args)
+from ._options import add_case_options, add_executor_options, executor_from_args, plot_format
 
-__all__ = ["register", "run", "add_case_options", "add_executor_options", "executor_from_args",
-           "plot_format"]
-
-
-def add_case_options(p, speeds: bool = False) -> None:
-    """Add ``--case``, the sine options and the track options."""
-    from ._common import parse_speeds
-
-    p.add_argument("--case", choices=CASES, default="sine",
-                   help="excitation: 'sine' (steady state, the paper's experiment; default) or "
-                        "'track' (coherent four-wheel random input, exact wheelbase delays)")
-    g = p.add_argument_group("sine case")
-    g.add_argument("--frequency", dest="frequency_hz", type=parse_float, default=1.0, metavar="HZ",
-                   help="sine frequency [Hz] (default 1)")
-    g.add_argument("--amplitude", type=parse_float, default=0.01, metavar="M",
-                   help="sine amplitude [m] (default 0.01)")
-    g.add_argument("--wheel", dest="wheel", choices=WHEEL_INPUTS, default="z_w1",
-                   help="excited wheel input (default z_w1)")
-    g = p.add_argument_group("track case")
-    g.add_argument("--track", default="erri-low", help="track spectrum name (default erri-low)")
-    g.add_argument("--speed", dest="speed_kmh", type=parse_float, default=120.0, metavar="KMH",
-                   help="speed [km/h] (default 120)")
-    if speeds:
-        g.add_argument("--speeds", dest="speeds_kmh", metavar="LO:HI:N|KMH,KMH,...", type=parse_speeds,
-                       help="several speeds [km/h], LO:HI:N or a comma list; each measure is the worst "
-                            "over them (overrides --speed)")
-
-
-def add_executor_options(p) -> None:
-    """Add ``--workers N``, ``--scheduler ADDRESS`` and the deprecated ``--dask ADDRESS``."""
-    g = add_executor_arguments(p)
-    g.add_argument("--dask", dest="scheduler", metavar="ADDRESS", help="deprecated spelling of --scheduler")
-
-
-def executor_from_args(args):
-    """The executor of ``--workers``/``--scheduler`` as a context manager (None: serial).
-
-    ``--dask ADDRESS`` is the deprecated spelling of ``--scheduler ADDRESS``.
-    """
-    return _executor_from_args(args)
+__all__ = ["register", "run"]
 
 
 def register(sub):
@@ -123,14 +82,6 @@ def run(args):
     if args.out:
         print(f"  wrote {args.out}")
     return 0
-
-
-def plot_format(path) -> str:
-    """The figure format of a file name (png, pdf or svg), else a ParameterError."""
-    fmt = str(path).rsplit(".", 1)[-1].lower() if "." in str(path) else ""
-    if fmt not in ("png", "pdf", "svg"):
-        raise ParameterError(f"out {str(path)!r}: expected a .png, .pdf or .svg file name")
-    return fmt
 
 
 def _save_plot(res, path, significance_pct=1.0):
