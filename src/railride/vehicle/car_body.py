@@ -378,10 +378,9 @@ class CarBody:
 
         Parameters
         ----------
-        m_c : float
-            Car body mass. [kg]
-        I_c : float
-            Car body pitch inertia. [kg m^2]
+        m_c, I_c : float
+            Car body mass [kg] and pitch inertia [kg m^2]: a uniform beam of
+            both has the length ``sqrt(12 I_c / m_c)``.
 
         Returns
         -------
@@ -395,10 +394,9 @@ class CarBody:
 
         Parameters
         ----------
-        m_c : float
-            Car body mass. [kg]
-        I_c : float
-            Car body pitch inertia. [kg m^2]
+        m_c, I_c : float
+            Car body mass [kg] and pitch inertia [kg m^2], for the length L of
+            :meth:`body_length` (unused with a mode-shape table).
 
         Returns
         -------

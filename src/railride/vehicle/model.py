@@ -268,11 +268,12 @@ class HalfVehicle:
         Parameters
         ----------
         output : str
-            Output name.
+            Output name, e.g. ``"theta_c_ddot"`` or ``"floor@-9.5"``.
 
         Returns
         -------
         bool
+            False (not an error) for any other name.
         """
         try:
             self._row(output)
