@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._errors import OptimizationError, ParameterError
+from .._validate import positive_float
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
 from ..analysis.affine import COEFFICIENTS, AffineHalfVehicle, coefficient_weights, stage_coefficients
@@ -692,10 +693,9 @@ class OptimizationResult:
     def plot(self, ax=None, significance_pct: float | None = None):
         """Map of the objective RMS over the grid check (stage variables), both optima marked.
 
-        Contours are steps of ``significance_pct`` above the map's minimum
-        (:func:`railride.plotting.study_plots.plot_weight_map`): a map whose
-        whole range is within one step is one colour and says so, so that
-        numerical noise is not drawn as structure.
+        Drawn by :func:`railride.plotting.design_plots.plot_optimization_map`;
+        contours are steps of ``significance_pct`` above the map's minimum, so
+        a map flatter than one step is one colour.
 
         Parameters
         ----------
@@ -708,40 +708,13 @@ class OptimizationResult:
         -------
         matplotlib.axes.Axes
         """
-        import matplotlib.pyplot as plt
-
-        from ..plotting.study_plots import plot_weight_map
+        from ..plotting.design_plots import plot_optimization_map
 
         if self.grid is None or self.variables != "stage":
             raise OptimizationError(
                 "plot: expected a stage-variable result with a grid check (variables='stage', grid_points > 0)")
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6, 4.8))
         sig = self.significance_pct if significance_pct is None else _check_significance(significance_pct)
-        g = self.grid
-        shape = (len(g.axes[0]), len(g.axes[1]))
-        v = np.asarray(g.evaluation.values[self.objective["name"]], float).reshape(shape)
-        o = self.optimum
-        plot_weight_map(g.axes[0], g.axes[1], v, None, sig,
-                        f"RMS {self.objective['name']} [{self.objective['unit']}]", ax=ax)
-        note = ax.get_title()
-        X, Y = np.meshgrid(g.axes[1], g.axes[0])
-        feas = g.evaluation.feasible.reshape(shape)
-        if not np.all(feas):
-            ax.contourf(X, Y, (~feas).astype(float), levels=[0.5, 1.5], colors="none", hatches=["//"])
-        lab = self.index_label if self.index_key else "RMS"
-        val = self.ride_index if self.index_key else self.objective["value"]
-        ax.plot([o["secondary"]], [o["primary"]], marker="*", ms=14, color="#d62728", markeredgecolor="white",
-                ls="none", label=f"optimizer: {lab} {val:.4g}", zorder=6)
-        if self.grid_check and self.grid_check.get("best"):
-            b = self.grid_check["best"]
-            gval = self.grid_check["ride_index"] if self.index_key else self.grid_check.get("objective")
-            ax.plot([b["secondary"]], [b["primary"]], "o", color="white", mec="k", mfc="none", ms=10,
-                    ls="none", label=f"grid best: {lab} {gval:.4g}", zorder=6)
-        _star_inside(ax, g.axes[1], g.axes[0])
-        ax.set_title(f"objective {self.objective['name']} ({self.case['case']} case)\n{note}", fontsize=8)
-        ax.legend(loc="best", fontsize=7, framealpha=0.85)
-        return ax
+        return plot_optimization_map(self, ax=ax, significance_pct=sig)
 
 
 def _index_key(output, weighting, unit):
@@ -753,22 +726,7 @@ def _index_key(output, weighting, unit):
 
 
 def _check_significance(pct):
-    try:
-        v = float(pct)
-    except (TypeError, ValueError):
-        raise OptimizationError(f"significance_pct: expected a number [%], got {pct!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise OptimizationError(f"significance_pct: expected a finite threshold > 0 %, got {pct!r}")
-    return v
-
-
-def _star_inside(ax, x, y):
-    """Pad the axes limits so that markers on the grid's edge sit inside the axes, not on the frame."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    for lim, v in ((ax.set_xlim, x), (ax.set_ylim, y)):
-        lo, hi = float(np.min(v)), float(np.max(v))
-        pad = 0.04 * (hi - lo) if hi > lo else 0.5
-        lim(lo - pad, hi + pad)
+    return positive_float("significance_pct", pct, "%", error=OptimizationError)
 
 
 def _warnings(problem, best_x, feasible, at_bound, gain_pct, significance_pct, baseline, index_name):

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import numpy as np
 from .._errors import ParameterError
+from .._validate import positive_float
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
@@ -97,10 +98,9 @@ class SweepResult:
     def plot(self, ax=None, levels: int = 15, significance_pct: float = 1.0):
         """Map of the RMS with contours in steps of ``significance_pct``, the optimum marked.
 
-        :func:`railride.plotting.study_plots.plot_weight_map` draws the
-        contours at ``min * (1 + k significance_pct / 100)``; a map whose
-        whole range is within one step shows one colour and says so, so that
-        numerical noise does not look like structure.
+        Drawn by :func:`railride.plotting.design_plots.plot_sweep_map`, the
+        contours at ``min * (1 + k significance_pct / 100)`` (see
+        :func:`railride.plotting.study_plots.plot_weight_map`).
 
         Parameters
         ----------
@@ -116,45 +116,10 @@ class SweepResult:
         -------
         matplotlib.axes.Axes
         """
-        import matplotlib.pyplot as plt
+        from ..plotting.design_plots import plot_sweep_map
 
-        from ..comfort.naming import index_label
-        from ..plotting.study_plots import plot_weight_map
-
-        try:
-            sig = float(significance_pct)
-        except (TypeError, ValueError):
-            sig = float("nan")
-        if not (np.isfinite(sig) and sig > 0):
-            raise ParameterError(f"significance_pct: expected a finite step > 0 %, got {significance_pct!r}")
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6, 4.8))
-        unit = (self.unit or "").split(" ")[0]
-        w = f", {self.weighting}-weighted" if self.weighting else ""
-        o = self.optimum
-        key = self.index_key
-        X, Y = np.meshgrid(self.secondary, self.primary)
-        if self.primary.size > 1 and self.secondary.size > 1:
-            plot_weight_map(self.primary, self.secondary, self.rms, None, sig,
-                            f"RMS {self.output}{w} [{unit}]", ax=ax)
-            note = ax.get_title()
-        else:
-            sc = ax.scatter(X.ravel(), Y.ravel(), c=self.rms.ravel(), cmap="viridis")
-            ax.figure.colorbar(sc, ax=ax, label=f"RMS {self.output}{w} [{unit}]")
-            ax.set_xlabel("secondary longitudinal weight [-]")
-            ax.set_ylabel("primary longitudinal weight [-]")
-            note = "grid of one row or column"
-        what = f"{index_label(key)} {o['ride_index']:.4f}" if key else f"RMS {o['rms']:.4g} {unit}"
-        ax.plot([o["secondary"]], [o["primary"]], marker="*", ms=14, color="#d62728", markeredgecolor="white",
-                ls="none", zorder=6,
-                label=f"optimum: primary {o['primary']:.3g}, secondary {o['secondary']:.3g}, {what}")
-        for lim, v in ((ax.set_xlim, self.secondary), (ax.set_ylim, self.primary)):   # edge markers inside
-            lo, hi = float(np.min(v)), float(np.max(v))
-            pad = 0.04 * (hi - lo) if hi > lo else 0.5
-            lim(lo - pad, hi + pad)
-        ax.set_title(f"RMS of {self.output}{w} ({self.case['case']} case)\n{note}", fontsize=8)
-        ax.legend(loc="best", fontsize=7, framealpha=0.85)
-        return ax
+        sig = positive_float("significance_pct", significance_pct, "%")
+        return plot_sweep_map(self, ax=ax, significance_pct=sig)
 
 
 
