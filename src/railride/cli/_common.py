@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 from .._atomic import atomic_outputs, atomic_path
 from .._errors import ParameterError
 from .._limits import MAX_GRID_CELLS, MAX_POINTS, check_count
+from .._results import plain
 from .._textio import shorten
 from ..vehicle.parameters import DEFAULT_PARAMETER_SET, PARAMETER_SETS, VehicleParameters
 from ._choices import FORMULATIONS
@@ -283,23 +284,8 @@ def model_from_args(args) -> HalfVehicle:
 
 
 def to_jsonable(obj):
-    """Convert numpy types, tuples and non-finite floats for strict JSON."""
-    import numpy as np
-
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
+    """Convert numpy types, tuples and non-finite floats for strict JSON (:func:`railride._results.plain`)."""
+    return plain(obj)
 
 
 def provenance(args=None) -> dict:
