@@ -10,6 +10,7 @@ import control
 import numpy as np
 import scipy.linalg as sla
 from .._errors import ModelError, ParameterError, TrackError
+from .._results import plain
 from ..vehicle.suspension import WHEEL_INPUTS
 from ..comfort.indices import ride_index
 from ..track.spectra import wheel_delays
@@ -85,7 +86,7 @@ def _mode_marks(plant) -> list[dict]:
 
 
 
-@dataclass
+@dataclass(frozen=True)
 class Transmissibility:
     """Frequency response of one output to one wheel input or the track.
 
@@ -163,11 +164,22 @@ class Transmissibility:
         return plot_bode([self], axes=axes, mark_modes=mark_modes)
 
     def to_dict(self) -> dict:
-        return {"frequency_hz": self.frequency_hz, "magnitude": self.magnitude,
-                "phase_deg": self.phase_deg, "output": self.output, "input": self.input,
-                "speed_kmh": self.speed_kmh, "unit": self.unit, "modes": self.modes,
-                "weighting": self.weighting, "label": self.label,
-                "peaks": [p.to_dict() for p in self.peaks]}
+        return plain({"frequency_hz": self.frequency_hz, "magnitude": self.magnitude,
+                      "phase_deg": self.phase_deg, "output": self.output, "input": self.input,
+                      "speed_kmh": self.speed_kmh, "unit": self.unit, "modes": self.modes,
+                      "weighting": self.weighting, "label": self.label,
+                      "peaks": [p.to_dict() for p in self.peaks]})
+
+    def __str__(self) -> str:
+        f = np.asarray(self.frequency_hz)
+        src = f"track at {self.speed_kmh:g} km/h" if self.input == "track" else self.input
+        w = f", {self.weighting}-weighted" if self.weighting else ""
+        pk = self.peaks
+        where = (", peaks " + ", ".join(f"{p.magnitude:.4g} at {p.frequency_hz:.3g} Hz" for p in pk)) if pk \
+            else ", no interior peak"
+        lab = f" [{self.label}]" if self.label else ""
+        return (f"Transmissibility {src} -> {self.output}{w}{lab}: {f.size} frequencies "
+                f"{f.min():g}-{f.max():g} Hz, max |H| {float(np.max(self.magnitude)):.4g} {self.unit}/m{where}")
 
 
 
@@ -219,7 +231,7 @@ def transmissibility(system, output, input: str = "z_w1", frequency_hz=None, spe
 
 
 # ------------------------------------------------------------------- sine
-@dataclass
+@dataclass(frozen=True)
 class SineResponse:
     """Steady-state response to a sine input (the paper's Fig. 4 test).
 
@@ -253,7 +265,18 @@ class SineResponse:
     weighting: str | None = None
 
     def to_dict(self) -> dict:
-        return dict(self.__dict__)
+        """Plain data (JSON-ready): every field."""
+        return plain(dict(self.__dict__))
+
+    def __str__(self) -> str:
+        from ..comfort.naming import comfort_indices, index_label
+
+        w = f" ({self.weighting}-weighted)" if self.weighting else ""
+        ix = "".join(f", {index_label(k)} {v:.4f}" if isinstance(v, float) else f", {index_label(k)}: {v}"
+                     for k, v in comfort_indices(self.rms, self.output, self.weighting, self.unit).items())
+        return (f"Sine {self.input} {self.input_amplitude:g} m at {self.frequency_hz:g} Hz -> {self.output}{w}: "
+                f"amplitude {self.amplitude:.6g} {self.unit}, rms {self.rms:.6g} {self.unit}, "
+                f"phase {self.phase_deg:.1f} deg{ix}")
 
 
 

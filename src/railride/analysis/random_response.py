@@ -44,6 +44,7 @@ import control
 import numpy as np
 import scipy.linalg as sla
 from .._errors import ParameterError, TrackError
+from .._results import plain
 from ..comfort.indices import ride_index
 from ..comfort.naming import comfort_indices
 from ..track.spectra import load_track, speed_ms, wheel_delays
@@ -396,7 +397,7 @@ class _SharedTrackRMS:
 
 
 
-@dataclass
+@dataclass(frozen=True)
 class RideMetric:
     """RMS of one output at one speed on one track, and the comfort index that applies.
 
@@ -462,7 +463,16 @@ class RideMetric:
                   "output": self.output, "weighting": self.weighting, "unit": self.unit})
         if self.pade_relative_error is not None:
             d["pade_relative_error"] = self.pade_relative_error
-        return d
+        return plain(d)
+
+    def __str__(self) -> str:
+        from ..comfort.naming import index_label
+
+        w = f" ({self.weighting}-weighted)" if self.weighting else ""
+        ix = "".join(f", {index_label(k)} {v:.4f}" if isinstance(v, float) else f", {index_label(k)}: {v}"
+                     for k, v in self.indices.items())
+        return (f"RMS {self.output}{w} on {self.track} at {self.speed_kmh:g} km/h ({self.method}): "
+                f"{self.rms:.6g} {self.unit}{ix}")
 
 
 
@@ -513,7 +523,7 @@ def _weighted_unit(unit, wt):
 
 
 # -------------------------------------------------------------------- PSDs
-@dataclass
+@dataclass(frozen=True)
 class OutputPSD:
     """One-sided PSD of an output under the random track at one speed.
 
@@ -562,10 +572,17 @@ class OutputPSD:
         return plot_psd([self], ax=ax, weighted=weighted, unweighted=unweighted)
 
     def to_dict(self) -> dict:
-        return {"frequency_hz": self.frequency_hz, "psd": self.psd,
-                "psd_unweighted": self.psd_unweighted, "rms": self.rms, "output": self.output,
-                "track": self.track, "speed_kmh": self.speed_kmh, "weighting": self.weighting,
-                "unit": self.unit, "label": self.label}
+        return plain({"frequency_hz": self.frequency_hz, "psd": self.psd,
+                      "psd_unweighted": self.psd_unweighted, "rms": self.rms, "output": self.output,
+                      "track": self.track, "speed_kmh": self.speed_kmh, "weighting": self.weighting,
+                      "unit": self.unit, "label": self.label})
+
+    def __str__(self) -> str:
+        f = np.asarray(self.frequency_hz)
+        w = f" ({self.weighting}-weighted)" if self.weighting else ""
+        lab = f" [{self.label}]" if self.label else ""
+        return (f"PSD of {self.output}{w} on {self.track} at {self.speed_kmh:g} km/h{lab}: {f.size} frequencies "
+                f"{f.min():g}-{f.max():g} Hz [({self.unit})^2/Hz], rms {self.rms:.6g} {self.unit}")
 
 
 
@@ -605,7 +622,7 @@ def output_psd(system, output, track, speed_kmh, frequency_hz=None, params=None,
 
 
 # ------------------------------------------------------------ speed sweep
-@dataclass
+@dataclass(frozen=True)
 class SpeedSweep:
     """RMS against speed, and Eq. (1) on it.
 
@@ -668,7 +685,15 @@ class SpeedSweep:
                                     ["iso2631_comfort"] for r in np.asarray(self.rms)]
         d.update({"output": self.output, "track": self.track, "method": self.method,
                   "weighting": self.weighting, "unit": self.unit})
-        return d
+        return plain(d)
+
+    def __str__(self) -> str:
+        v, r = np.asarray(self.speed_kmh, float), np.asarray(self.rms, float)
+        w = f" ({self.weighting}-weighted)" if self.weighting else ""
+        worst = int(np.nanargmax(r)) if np.any(np.isfinite(r)) else 0
+        return (f"RMS {self.output}{w} on {self.track} over {v.size} speeds {v.min():g}-{v.max():g} km/h "
+                f"({self.method}): {np.nanmin(r):.6g}..{np.nanmax(r):.6g} {self.unit}, "
+                f"largest at {v[worst]:g} km/h")
 
 
 

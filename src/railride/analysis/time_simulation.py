@@ -19,6 +19,7 @@ import control
 import numpy as np
 
 from .._errors import ParameterError, SignalError
+from .._results import plain
 from ..vehicle.model import HalfVehicle
 from ..vehicle.suspension import DOFS, WHEEL_INPUTS
 
@@ -36,7 +37,7 @@ MIN_SAMPLES_PER_PERIOD = 20
 ACCELERATION_OUTPUTS = tuple(f"{d}_ddot" for d in DOFS) + ("z_front_ddot", "z_centre_ddot", "z_rear_ddot")
 
 
-@dataclass
+@dataclass(frozen=True)
 class SimulationResult:
     """Outputs of a time simulation.
 
@@ -78,6 +79,18 @@ class SimulationResult:
         """
         return float(np.max(np.abs(self[name])))
 
+    def to_dict(self) -> dict:
+        """Plain data (JSON-ready): ``t`` [s], and per output its samples and unit."""
+        return plain({"t": self.t, "outputs": list(self.outputs), "units": list(self.units),
+                      "y": {n: row for n, row in zip(self.outputs, self.y)}})
+
+    def __str__(self) -> str:
+        t = np.asarray(self.t)
+        span = f"{t[0]:g}-{t[-1]:g} s" if t.size else "empty"
+        peaks = ", ".join(f"max |{n}| {self.max_abs(n):.4g} {u}" for n, u in zip(self.outputs[:3], self.units))
+        more = f" (+{len(self.outputs) - 3} more outputs)" if len(self.outputs) > 3 else ""
+        return f"Simulation: {t.size} samples, {span}, {len(self.outputs)} outputs: {peaks}{more}"
+
     def to_csv(self, path) -> None:
         """Write ``t`` [s] and one column per output, atomically.
 
@@ -107,19 +120,12 @@ class SimulationResult:
             Legend label of the lines.
         **kw
             Passed to ``Axes.plot``.
-        """
-        import matplotlib.pyplot as plt
 
-        names = list(names or self.outputs)
-        if axes is None:
-            _, axes = plt.subplots(len(names), 1, sharex=True, figsize=(7, 1.8 * len(names)), squeeze=False)
-            axes = axes[:, 0]
-        for ax, n in zip(np.atleast_1d(axes), names):
-            ax.plot(self.t, self[n], label=label, **kw)
-            ax.set_ylabel(f"{n} [{self.units[self.outputs.index(n)]}]")
-            ax.grid(True, alpha=0.3)
-        np.atleast_1d(axes)[-1].set_xlabel("t [s]")
-        return axes
+        Drawn by :func:`railride.plotting.response_plots.plot_simulation`.
+        """
+        from ..plotting.response_plots import plot_simulation
+
+        return plot_simulation(self, names=names, axes=axes, label=label, **kw)
 
 
 def time_vector(duration_s: float, fs_hz: float) -> np.ndarray:

@@ -11,7 +11,7 @@ def register(sub):
                            -1/lambda [s] (no frequency). Dominant DOF by modal kinetic energy; DOFs that
                            tie (shares within 0.01) are all listed, e.g. 'z_b1 = z_b2'. JSON keys per
                            mode: frequency_hz, damping_ratio, dominant_dof, dominant_dofs, label, kind,
-                           time_constant_s, eigenvalue_real, eigenvalue_imag.""")
+                           time_constant_s, eigenvalue_real, eigenvalue_imag, energy_share.""")
     add_vehicle_options(p)
     add_json_option(p)
     p.set_defaults(func=run)

@@ -29,6 +29,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .._errors import ParameterError, SignalError
+from .._results import plain
 from .digital import weight_signal
 from .filters import weighting_response
 
@@ -314,7 +315,13 @@ class MeanComfort:
     window_s: float
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """Plain data (JSON-ready): every field."""
+        return plain(asdict(self))
+
+    def __str__(self) -> str:
+        return (f"EN 12299 mean comfort N_MV {self.nmv:.3f} ({self.comfort}); a_xp95 {self.a_xp95:.4g}, "
+                f"a_yp95 {self.a_yp95:.4g}, a_zp95 {self.a_zp95:.4g} m/s^2 over {self.n_windows} "
+                f"windows of {self.window_s:g} s")
 
 
 def _window_rms(a_w: np.ndarray, n: int) -> np.ndarray:

@@ -27,6 +27,7 @@ import numpy as np
 from scipy import signal
 
 from .._errors import ParameterError, SignalError
+from .._results import plain
 from .._lti import sine_steady_state
 from .._validate import finite_signal, sampling_rate
 from .filters import weighting_response
@@ -280,7 +281,14 @@ class BasicMethodCheck:
     basic_method_sufficient: bool
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """Plain data (JSON-ready): every ratio and flag."""
+        return plain(asdict(self))
+
+    def __str__(self) -> str:
+        verdict = "sufficient" if self.basic_method_sufficient else "NOT sufficient"
+        return (f"ISO 2631-1 basic method {verdict}: crest factor {self.crest_factor:.3g} (limit "
+                f"{CREST_FACTOR_LIMIT:g}), MTVV ratio {self.mtvv_ratio:.3g} ({MTVV_RATIO_LIMIT:g}), "
+                f"VDV ratio {self.vdv_ratio:.3g} ({VDV_RATIO_LIMIT:g})")
 
 
 def basic_method_check(a_w, fs, integration_time_s: float = 1.0) -> BasicMethodCheck:
@@ -366,6 +374,14 @@ class SteadyStateAmplitude:
     weighting: str
     amplitude: float
     rms: float
+
+    def to_dict(self) -> dict:
+        """Plain data (JSON-ready): every field."""
+        return plain(asdict(self))
+
+    def __str__(self) -> str:
+        return (f"{self.weighting}-weighted sine at {self.frequency_hz:g} Hz: amplitude {self.amplitude:.6g}, "
+                f"rms {self.rms:.6g} (output unit)")
 
 
 def steady_state_amplitude(response, frequency_hz: float, input_amplitude: float,

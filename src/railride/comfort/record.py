@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from .._errors import SignalError
+from .._results import plain
 from .digital import weight_signal
 from .filters import weighting_parameters
 from .indices import iso2631_comfort, mean_comfort, sperling_scale, sperling_wz
@@ -134,7 +135,7 @@ class RecordEvaluation:
         d["warnings"] = list(self.warnings)
         d["limits_exceeded"] = self.limits_exceeded
         d["offset_detected"] = offset_warning(self.mean, self.std) is not None
-        return d
+        return plain(d)
 
     def __str__(self) -> str:
         lines = [f"channel {self.channel}, weighting {self.weighting}, fs {self.fs_hz:g} Hz, "
@@ -296,9 +297,14 @@ class MeanComfortEvaluation:
 
     def to_dict(self) -> dict:
         """Plain values for JSON."""
-        return {"channels": list(self.channels), "fs_hz": self.fs_hz, "duration_s": self.duration_s,
-                **self.result.to_dict(), "mean_removed": self.mean_removed,
-                "standard_duration_s": NMV_STANDARD_DURATION_S, "warnings": list(self.warnings)}
+        return plain({"channels": list(self.channels), "fs_hz": self.fs_hz, "duration_s": self.duration_s,
+                      **self.result.to_dict(), "mean_removed": self.mean_removed,
+                      "standard_duration_s": NMV_STANDARD_DURATION_S, "warnings": list(self.warnings)})
+
+    def __str__(self) -> str:
+        warn = f"; {len(self.warnings)} warning(s)" if self.warnings else ""
+        return (f"N_MV {self.result.nmv:.3f} ({self.result.comfort}) from channels {', '.join(self.channels)}, "
+                f"{self.duration_s:g} s at {self.fs_hz:g} Hz{warn}")
 
 
 def evaluate_mean_comfort(measurement, remove_mean: bool = False) -> MeanComfortEvaluation:

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._errors import OptimizationError, ParameterError
+from .._results import plain
 from .._validate import positive_float
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
@@ -220,7 +221,7 @@ def _variable_names(variables):
             f"variables {variables!r}: unknown; expected one of {', '.join(VARIABLES)}") from None
 
 
-@dataclass
+@dataclass(frozen=True)
 class Evaluation:
     """Measures of many designs.
 
@@ -244,6 +245,18 @@ class Evaluation:
     @property
     def feasible(self) -> np.ndarray:
         return self.violation <= _FEASIBILITY_RTOL
+
+    def to_dict(self) -> dict:
+        """Plain data (JSON-ready): the designs, every measure, Eq. (1), violation and feasibility."""
+        return plain({"x": self.x, "values": self.values, "ride_index": self.ride_index,
+                      "violation": self.violation, "feasible": self.feasible})
+
+    def __str__(self) -> str:
+        n = len(self.violation)
+        ok = int(np.count_nonzero(self.feasible))
+        ri = np.where(self.feasible, self.ride_index, np.nan)
+        best = f"; lowest feasible Eq. (1) {np.nanmin(ri):.4g}" if ok else ""
+        return f"Evaluation of {n} design(s), {ok} feasible, measures {', '.join(self.values)}{best}"
 
 
 class DamperProblem:
@@ -566,7 +579,7 @@ def grid_search(problem: DamperProblem, points: int = 41, executor=None, progres
 
 
 # ------------------------------------------------------------- optimizer
-@dataclass
+@dataclass(frozen=True)
 class OptimizationResult:
     """Result of :func:`optimize_dampers`.
 
@@ -688,7 +701,15 @@ class OptimizationResult:
                   "bounds": self.bounds, "at_bound": self.at_bound, "min_stiffness": self.min_stiffness,
                   "gain_pct": self.gain_pct, "significance_pct": self.significance_pct,
                   "warnings": list(self.warnings), "message": self.message})
-        return d
+        return plain(d)
+
+    def __str__(self) -> str:
+        o = ", ".join(f"{k} {float(v):.4g}" for k, v in self.optimum.items())
+        obj = self.objective
+        head = (f"{self.index_label} {self.ride_index:.4f} (" if self.index_key else "(")
+        gain = "" if self.gain_pct is None else f"; gain {self.gain_pct:.2f} % against the vehicle as given"
+        return (f"Optimum of {obj['name']}: {o}; {head}RMS {float(obj['value']):.4g} {obj['unit']}); "
+                f"{'feasible' if self.feasible else 'INFEASIBLE'}, {self.evaluations} evaluations{gain}")
 
     def plot(self, ax=None, significance_pct: float | None = None):
         """Map of the objective RMS over the grid check (stage variables), both optima marked.

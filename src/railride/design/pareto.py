@@ -11,13 +11,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._errors import OptimizationError
+from .._results import plain
 from .optimization import DamperProblem, GridEvaluation, _measure, grid_search
 
 __all__ = ["ParetoFront", "pareto_front"]
 
 
 # ----------------------------------------------------------------- Pareto
-@dataclass
+@dataclass(frozen=True)
 class ParetoFront:
     """Non-dominated designs: ride index against another measure, both minimized.
 
@@ -57,27 +58,32 @@ class ParetoFront:
                 for xi, r, v in zip(self.x, self.ride_index, self.value)]
 
     def to_dict(self) -> dict:
-        return {"against": self.against, "unit": self.unit, "objective": self.objective,
-                "front": self.table()}
+        """Plain data (JSON-ready): the front's rows and every grid design's two values."""
+        return plain({"against": self.against, "unit": self.unit, "objective": self.objective,
+                      "front": self.table(), "variables": list(self.names),
+                      "all_ride_index": self.all_ride_index, "all_value": self.all_value})
+
+    def __str__(self) -> str:
+        if len(self.ride_index) == 0:
+            return f"Pareto front: ride index of {self.objective} against {self.against}: empty"
+        return (f"Pareto front: ride index of {self.objective} against {self.against} [{self.unit}]: "
+                f"{len(self.ride_index)} of {len(self.all_ride_index)} designs, ride index "
+                f"{float(self.ride_index[0]):.4g}..{float(self.ride_index[-1]):.4g}, {self.against} "
+                f"{float(self.value[0]):.4g}..{float(self.value[-1]):.4g} {self.unit}")
 
     def plot(self, ax=None):
         """Scatter of every design with the front drawn; returns the Axes.
+
+        Drawn by :func:`railride.plotting.design_plots.plot_pareto_front`.
 
         Parameters
         ----------
         ax : matplotlib.axes.Axes, optional
             Axes to draw on (default: a new figure).
         """
-        import matplotlib.pyplot as plt
+        from ..plotting.design_plots import plot_pareto_front
 
-        if ax is None:
-            _, ax = plt.subplots(figsize=(6, 4.5))
-        ax.plot(self.all_value, self.all_ride_index, ".", color="0.7", ms=3, label="designs (grid)")
-        ax.plot(self.value, self.ride_index, "o-", color="C3", ms=4, label="Pareto front")
-        ax.set_xlabel(f"{self.against} [{self.unit}]")
-        ax.set_ylabel(f"ride index of {self.objective}, Eq. (1) [-]")
-        ax.legend(fontsize=8)
-        return ax
+        return plot_pareto_front(self, ax=ax)
 
 
 def _non_dominated(f1, f2) -> np.ndarray:

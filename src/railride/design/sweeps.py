@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import numpy as np
 from .._errors import ParameterError
+from .._results import plain
+from ..comfort.naming import index_label as _index_label
 from .._validate import positive_float
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import VehicleParameters
@@ -17,7 +19,7 @@ __all__ = ['SweepResult', 'sweep']
 
 
 # ------------------------------------------------------------------- sweep
-@dataclass
+@dataclass(frozen=True)
 class SweepResult:
     """A map of one RMS response over primary and secondary weights.
 
@@ -93,7 +95,16 @@ class SweepResult:
             d["ride_index"] = self.ride_index
         d.update({"output": self.output, "weighting": self.weighting, "unit": self.unit, **self.case,
                   "optimum": o, "evaluations": self.evaluations})
-        return d
+        return plain(d)
+
+    def __str__(self) -> str:
+        o = self.optimum
+        w = f" ({self.weighting}-weighted)" if self.weighting else ""
+        key = self.index_key
+        ix = f", {_index_label(key)} {o['ride_index']:.4f}" if key else ""
+        return (f"Sweep of RMS {self.output}{w}, {self.case.get('case')} case: {len(self.primary)} x "
+                f"{len(self.secondary)} weights; optimum primary {o['primary']:.4g}, secondary "
+                f"{o['secondary']:.4g}: RMS {o['rms']:.6g} {self.unit}{ix}")
 
     def plot(self, ax=None, levels: int = 15, significance_pct: float = 1.0):
         """Map of the RMS with contours in steps of ``significance_pct``, the optimum marked.

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._results import plain
 from ..comfort.indices import ride_index
 from ..vehicle.model import HalfVehicle
 from ..vehicle.printed_equations import PAPER_TYPOS
@@ -38,7 +39,7 @@ PAPER_VALUES = {
 }
 
 
-@dataclass
+@dataclass(frozen=True)
 class Audit:
     """Result of :func:`audit`.
 
@@ -67,9 +68,17 @@ class Audit:
     geometry: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
-        return {"term_differences": self.term_differences, "typos": list(self.typos),
-                "effects": self.effects, "inconsistencies": self.inconsistencies,
-                "geometry": self.geometry}
+        return plain({"term_differences": self.term_differences, "typos": list(self.typos),
+                      "effects": self.effects, "inconsistencies": self.inconsistencies,
+                      "geometry": self.geometry})
+
+    def __str__(self) -> str:
+        e = self.effects
+        stable = e.get("paper_stable")
+        return (f"Audit of Eqs. (2)-(10): {len(self.term_differences)} printed terms differ from the energy "
+                f"formulation, {len(self.typos)} typos, {len(self.inconsistencies)} inconsistencies; "
+                f"printed equations {'stable' if stable else 'NOT stable'} (max Re "
+                f"{e.get('paper_max_real_part', float('nan')):.4f} 1/s)")
 
     def text(self) -> str:
         """Readable report of the audit."""

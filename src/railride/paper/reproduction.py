@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._errors import ParameterError
+from .._results import plain
 from .._lti import sine_steady_state
 from .equation_audit import PAPER_VALUES
 from ..comfort.indices import ride_index
@@ -49,7 +50,7 @@ def _pct(model, paper):
     return 100.0 * (model - paper) / paper
 
 
-@dataclass
+@dataclass(frozen=True)
 class SineDesign:
     """Sine-experiment results for one design.
 
@@ -82,9 +83,15 @@ class SineDesign:
         return self.amplitude["theta_c_ddot"] / np.sqrt(2)
 
     def to_dict(self) -> dict:
-        return {"primary": self.primary, "secondary": self.secondary, "amplitude": self.amplitude,
-                "max_from_rest": self.max_from_rest, "theta_c_ddot_rms": self.theta_c_ddot_rms,
-                "ride_index": self.ride_index, "ride_index_peak": self.ride_index_peak}
+        """Plain data (JSON-ready); the simulation's time history is left out (``simulation.to_dict()``)."""
+        return plain({"primary": self.primary, "secondary": self.secondary, "amplitude": self.amplitude,
+                      "max_from_rest": self.max_from_rest, "theta_c_ddot_rms": self.theta_c_ddot_rms,
+                      "ride_index": self.ride_index, "ride_index_peak": self.ride_index_peak})
+
+    def __str__(self) -> str:
+        return (f"Sine design primary {self.primary:g}, secondary {self.secondary:g}: theta_c_ddot rms "
+                f"{self.theta_c_ddot_rms:.4g} rad/s^2, paper pitch index {self.ride_index:.3f} "
+                f"(on the peak: {self.ride_index_peak:.3f})")
 
 
 def sine_design(params: VehicleParameters, primary: float, secondary: float, formulation="lagrange",
@@ -127,7 +134,7 @@ def sine_design(params: VehicleParameters, primary: float, secondary: float, for
                       ride_index(a), sim)
 
 
-@dataclass
+@dataclass(frozen=True)
 class Reproduction:
     """Tables 4 and 5 and the figure values, model beside paper."""
 
@@ -139,8 +146,40 @@ class Reproduction:
     designs: dict = field(default_factory=dict, repr=False)
 
     def to_dict(self) -> dict:
-        return {"table4": self.table4, "table5": self.table5, "figures": self.figures,
-                "frequency_readings": self.frequency_readings, "settings": self.settings}
+        """Plain data (JSON-ready): the tables, figure values, readings, settings and each design."""
+        return plain({"table4": self.table4, "table5": self.table5, "figures": self.figures,
+                      "frequency_readings": self.frequency_readings, "settings": self.settings,
+                      "designs": {k: d.to_dict() for k, d in self.designs.items()}})
+
+    def __str__(self) -> str:
+        s, r = self.settings, self.table4["ride_index"]
+        return (f"Reproduction of the sine experiment ({s['amplitude']} m at {s['frequency_hz']:.4g} Hz on "
+                f"{s['wheel']}, {s['formulation']}): paper pitch index without dampers {r['without']['model']:.3f} "
+                f"(paper {r['without']['paper']}), with {r['with']['model']:.3f} (paper {r['with']['paper']})")
+
+    def plot(self, output: str | None = None, ax=None):
+        """Time history of one acceleration, or (default) Eq. (1) over time as in Fig. 14.
+
+        Drawn by :func:`railride.plotting.reproduction_plots.plot_time_history` or
+        :func:`~railride.plotting.reproduction_plots.plot_ride_index_over_time`.
+
+        Parameters
+        ----------
+        output : str, optional
+            Acceleration output, e.g. ``"theta_c_ddot"``; default the ride
+            index over time.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (default: a new figure).
+
+        Returns
+        -------
+        list of matplotlib.lines.Line2D
+        """
+        from ..plotting.reproduction_plots import plot_ride_index_over_time, plot_time_history
+
+        if output is None:
+            return plot_ride_index_over_time(self, ax=ax)
+        return plot_time_history(self, output, ax=ax)
 
     def text(self) -> str:
         s = self.settings

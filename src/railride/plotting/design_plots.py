@@ -13,7 +13,7 @@ import numpy as np
 
 from .study_plots import plot_weight_map
 
-__all__ = ["plot_sweep_map", "plot_optimization_map"]
+__all__ = ["plot_sweep_map", "plot_optimization_map", "plot_pareto_front"]
 
 
 def _axes(ax):
@@ -42,6 +42,32 @@ def _keep_inside(ax, secondary, primary) -> None:
 def _finish(ax, title: str) -> None:
     ax.set_title(title, fontsize=8)
     ax.legend(loc="best", fontsize=7, framealpha=0.85)
+
+
+def plot_pareto_front(front, ax=None):
+    """Every grid design (grey dots) and the Pareto front (line): ride index against the other measure.
+
+    Parameters
+    ----------
+    front : railride.design.ParetoFront
+        Front and every grid design, ride index and the second measure.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new 6 x 4.5 in figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(6, 4.5))
+    ax.plot(front.all_value, front.all_ride_index, ".", color="0.7", ms=3, label="designs (grid)")
+    ax.plot(front.value, front.ride_index, "o-", color="C3", ms=4, label="Pareto front")
+    ax.set_xlabel(f"{front.against} [{front.unit}]")
+    ax.set_ylabel(f"ride index of {front.objective}, Eq. (1) [-]")
+    ax.legend(fontsize=8)
+    return ax
 
 
 def plot_sweep_map(result, ax=None, significance_pct: float = 1.0):

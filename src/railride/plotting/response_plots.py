@@ -18,7 +18,7 @@ def _plt():
 
     return plt
 
-__all__ = ["plot_bode", "plot_psd", "plot_speed_sweep", "save_figure"]
+__all__ = ["plot_bode", "plot_psd", "plot_speed_sweep", "plot_simulation", "plot_track_profile", "save_figure"]
 
 
 def _title_part(x):
@@ -197,6 +197,59 @@ def plot_speed_sweep(sweeps, ax=None, quantity: str = "rms") -> list:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     return lines
+
+
+def plot_simulation(result, names=None, axes=None, label=None, **kw):
+    """Outputs of a time simulation against time, one axis per output.
+
+    Parameters
+    ----------
+    result : railride.analysis.SimulationResult
+        The simulation: ``t`` [s], one row of ``y`` per output.
+    names : sequence of str, optional
+        The outputs drawn, top to bottom; default every output of ``result``.
+    axes : sequence of matplotlib.axes.Axes, optional
+        As many axes as ``names``; default a new figure with one row each.
+    label : str, optional
+        Legend text of every line drawn (e.g. the design's name).
+    **kw
+        Line properties for ``Axes.plot`` (colour, style, ...).
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes
+    """
+    names = list(names or result.outputs)
+    if axes is None:
+        _, axes = _plt().subplots(len(names), 1, sharex=True, figsize=(7, 1.8 * len(names)), squeeze=False)
+        axes = axes[:, 0]
+    for ax, n in zip(np.atleast_1d(axes), names):
+        ax.plot(result.t, result[n], label=label, **kw)
+        ax.set_ylabel(f"{n} [{result.units[result.outputs.index(n)]}]")
+        ax.grid(True, alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    return axes
+
+
+def plot_track_profile(profile, ax=None):
+    """Elevation [mm] of a track profile against position [m].
+
+    Parameters
+    ----------
+    profile : railride.track.TrackProfile
+        Positions [m] and elevations [m]; the line is labelled with its track.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default ``plt.gca()``).
+
+    Returns
+    -------
+    matplotlib.lines.Line2D
+    """
+    ax = ax if ax is not None else _plt().gca()
+    (line,) = ax.plot(profile.position_m, 1e3 * profile.elevation_m, lw=0.6, label=profile.track)
+    ax.set_xlabel("position [m]")
+    ax.set_ylabel("vertical irregularity [mm]")
+    return line
 
 
 def save_figure(fig, path) -> None:

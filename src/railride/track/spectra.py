@@ -44,6 +44,7 @@ import control
 import numpy as np
 
 from .._errors import TrackError
+from .._results import plain
 from .._textio import parse_number, shorten
 from ..vehicle.parameters import VehicleParameters
 
@@ -633,6 +634,17 @@ class TrackProfile:
         t = np.asarray(time_s, dtype=float)
         return np.array([self.at(v * t - s) for s in wheel_offsets(params)])
 
+    def to_dict(self) -> dict:
+        """Plain data (JSON-ready): positions [m], elevations [m] and the spectrum's name."""
+        return plain({"position_m": self.position_m, "elevation_m": self.elevation_m, "track": self.track,
+                      "length_m": self.length_m})
+
+    def __str__(self) -> str:
+        z = np.asarray(self.elevation_m)
+        rms = float(np.sqrt(np.mean(z ** 2))) if z.size else float("nan")
+        return (f"Track profile {self.track or '(unnamed)'}: {z.size} samples over {self.length_m:g} m, "
+                f"rms {1e3 * rms:.3g} mm")
+
     def plot(self, ax=None):
         """Plot elevation [mm] against position [m]; returns the line.
 
@@ -645,14 +657,12 @@ class TrackProfile:
         -------
         matplotlib.lines.Line2D
             The line drawn.
-        """
-        import matplotlib.pyplot as plt
 
-        ax = ax if ax is not None else plt.gca()
-        (line,) = ax.plot(self.position_m, 1e3 * self.elevation_m, lw=0.6, label=self.track)
-        ax.set_xlabel("position [m]")
-        ax.set_ylabel("vertical irregularity [mm]")
-        return line
+        Drawn by :func:`railride.plotting.response_plots.plot_track_profile`.
+        """
+        from ..plotting.response_plots import plot_track_profile
+
+        return plot_track_profile(self, ax=ax)
 
 
 def random_profile(track, length_m: float, dx_m: float = 0.25, seed=None,

@@ -27,6 +27,7 @@ import control
 import numpy as np
 
 from .._errors import ImproperOutputError, ModelError, ParameterError
+from .._results import plain
 from .._lti import second_order_realization
 from .parameters import VehicleParameters
 from .printed_equations import paper_force_distribution
@@ -66,7 +67,7 @@ class _OutputRow:
     description: str
 
 
-@dataclass
+@dataclass(frozen=True)
 class FrequencyResponse:
     """Complex frequency response of a model, from a direct solve.
 
@@ -96,6 +97,19 @@ class FrequencyResponse:
     def phase_deg(self) -> np.ndarray:
         """Phase of H, unwrapped along frequency. [deg]"""
         return np.degrees(np.unwrap(np.angle(self.response), axis=-1))
+
+    def to_dict(self) -> dict:
+        """Plain data (JSON-ready): magnitude and unwrapped phase [deg], indexed ``[output][input][f]``."""
+        return plain({"frequency_hz": self.frequency_hz, "outputs": list(self.outputs),
+                      "inputs": list(self.inputs), "units": list(self.units),
+                      "magnitude": self.magnitude, "phase_deg": self.phase_deg})
+
+    def __str__(self) -> str:
+        f = np.asarray(self.frequency_hz)
+        band = f"{f.min():g}-{f.max():g} Hz" if f.size else "no frequencies"
+        return (f"Frequency response: {len(self.outputs)} output(s) x {len(self.inputs)} input(s), "
+                f"{f.size} frequencies {band}; outputs {', '.join(self.outputs[:4])}"
+                f"{', ...' if len(self.outputs) > 4 else ''}")
 
     def __call__(self, output: str, input: str) -> np.ndarray:
         """Return the complex response of one output to one input."""

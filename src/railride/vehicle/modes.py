@@ -43,6 +43,7 @@ import numpy as np
 import scipy.linalg
 
 from .._errors import ModelError
+from .._results import plain
 from .suspension import DOFS
 
 __all__ = ["Mode", "ModalAnalysis", "modal_analysis"]
@@ -101,7 +102,8 @@ class Mode:
         return " = ".join(self.dominant_dofs) if len(self.dominant_dofs) > 1 else self.dominant_dof
 
     def to_dict(self) -> dict:
-        return {
+        """Plain data (JSON-ready); the eigenvalue as its real and imaginary parts [1/s]."""
+        return plain({
             "frequency_hz": self.frequency_hz,
             "damping_ratio": self.damping_ratio,
             "dominant_dof": self.dominant_dof,
@@ -111,7 +113,17 @@ class Mode:
             "time_constant_s": self.time_constant_s,
             "eigenvalue_real": self.eigenvalue.real,
             "eigenvalue_imag": self.eigenvalue.imag,
-        }
+            "energy_share": dict(self.energy_share),
+        })
+
+    def __str__(self) -> str:
+        if self.kind == "oscillatory":
+            what = f"{self.frequency_hz:.4g} Hz, damping ratio {self.damping_ratio:.3f}"
+        elif self.kind == "real":
+            what = f"real root, time constant {self.time_constant_s:.4g} s"
+        else:
+            what = "rigid-body mode (0 Hz)"
+        return f"Mode: {what}, dominant {self.label}"
 
 
 @dataclass(frozen=True)
@@ -141,8 +153,16 @@ class ModalAnalysis:
         return self.max_real_part < 0
 
     def to_dict(self) -> dict:
-        return {"formulation": self.formulation, "modes": [m.to_dict() for m in self.modes],
-                "max_real_part": self.max_real_part, "stable": self.stable}
+        return plain({"formulation": self.formulation, "modes": [m.to_dict() for m in self.modes],
+                      "max_real_part": self.max_real_part, "stable": self.stable})
+
+    def __str__(self) -> str:
+        count = {k: sum(m.kind == k for m in self.modes) for k in MODE_KINDS}
+        kinds = ", ".join(f"{n} {k}" for k, n in count.items() if n)
+        f = [m.frequency_hz for m in self.modes if m.kind == "oscillatory"]
+        band = f", {min(f):.3g}-{max(f):.3g} Hz" if f else ""
+        state = "stable" if self.stable else f"not stable (max Re {self.max_real_part:.3g} 1/s)"
+        return f"Modal analysis ({self.formulation}): {len(self.modes)} modes ({kinds}){band}; {state}"
 
     def table(self) -> str:
         """Plain-text table of the modes."""
