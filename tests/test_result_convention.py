@@ -1,0 +1,381 @@
+"""Every public result object follows one convention.
+
+A result is a frozen dataclass with a complete, JSON-ready ``to_dict()``
+(``json.dumps(..., allow_nan=False)`` works without a custom encoder, and
+every field is there or its omission is stated below), a readable
+``__str__`` (not the dataclass repr) and, where the plotting layer draws it,
+a ``.plot()`` that imports :mod:`railride.plotting` inside the method and
+delegates to it.
+
+The instances come from small real computations (the fixture table
+:data:`BUILDERS`), so a ``to_dict`` that leaks a numpy array or a NaN, or a
+``__str__`` that breaks on real numbers, fails here. A public dataclass that
+is neither in the table nor listed as an input/specification type (or as
+pending on another branch) fails :func:`test_every_public_dataclass_is_classified`,
+so a new result cannot skip the convention.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import inspect
+import json
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+
+SUBPACKAGES = ["vehicle", "comfort", "track", "analysis", "design", "active", "paper", "study",
+               "plotting", "report"]
+
+#: Public dataclasses that are inputs, specifications or parameter tables, not
+#: results of a computation (they are read from files or written by the user).
+NOT_RESULTS = {
+    "AnalogSection": "a weighting's analog section (building block of a filter)",
+    "WeightingParameters": "documented parameter set of a weighting",
+    "SperlingParameters": "documented parameter set of the Sperling weighting",
+    "Measurement": "a measured record as loaded (input of evaluate_record)",
+    "VehicleParameters": "vehicle input (Table 2 / TOML)",
+    "CarBody": "vehicle input (flexible car body)",
+    "ModeShapeTable": "vehicle input (FE mode shapes)",
+    "Element": "a suspension element of the model",
+    "TrackSpectrum": "track input (spectrum)",
+    "SineCase": "excitation specification",
+    "TrackCase": "excitation specification",
+    "Measure": "a measure's definition in the damper problem",
+    "Design": "study specification", "Case": "study specification", "OptimizationSpec": "study specification",
+    "ActiveSpec": "study specification", "Study": "study specification",
+    "ReportContext": "layout state of the paper report",
+    "DesignProblem": "active-suspension problem definition", "ActuatedPlant": "active-suspension plant",
+}
+
+#: Results whose module is being reworked on another branch (the active-suspension
+#: package and the study evaluation): their class-level gaps are reported as
+#: expected failures; a class whose gaps are gone fails, so that it moves to
+#: :data:`BUILDERS`.
+PENDING = {"ActiveEvaluation", "ActuatorForces", "ControllerDesign", "ActiveResult", "FlexibilityResult",
+           "StudyResult"}
+#: Results of the study evaluation (another branch) that meet the class-level
+#: convention; their instances need a whole study evaluation (tests/test_study.py).
+ELSEWHERE = {"ComfortValue", "DesignComparison"}
+
+#: Fields that ``to_dict`` deliberately gives in another form or leaves out.
+TO_DICT_FORM = {
+    "FrequencyResponse": {"response": "as magnitude and phase_deg"},
+    "Transmissibility": {"response": "as magnitude and phase_deg"},
+    "Mode": {"eigenvalue": "as eigenvalue_real and eigenvalue_imag"},
+    "RideMetric": {"ride_index": "under the index's honest name (and the alias) only where Eq. (1) applies",
+                   "tail_fraction": "a numerical diagnostic of the integration engine",
+                   "pade_relative_error": "present only for method 'pade'"},
+    "SpeedSweep": {"ride_index": "under the index's honest name only where Eq. (1) applies",
+                   "label": "a plot legend"},
+    "SweepResult": {"ride_index": "under the index's honest name only where Eq. (1) applies"},
+    "OptimizationResult": {"grid": "the grid check is summarized in grid_check"},
+    "ParetoFront": {"names": "as variables", "x": "in the rows of front", "ride_index": "in front",
+                    "value": "in front"},
+    "MeanComfortEvaluation": {"result": "its fields merged in"},
+    "SineDesign": {"simulation": "the time history: simulation.to_dict()"},
+    "Reproduction": {},
+    "SimulationResult": {},
+}
+
+#: Result classes with a plotting-layer function: ``.plot()`` must delegate to it.
+PLOTTED = {"Transmissibility", "OutputPSD", "SpeedSweep", "SimulationResult", "TrackProfile", "SweepResult",
+           "OptimizationResult", "ParetoFront", "Reproduction"}
+
+
+# ------------------------------------------------------------------ fixtures: small real computations
+def _model():
+    from railride.vehicle.model import HalfVehicle
+
+    return HalfVehicle()
+
+
+def _modal():
+    return _model().modes()
+
+
+def _mode():
+    return next(m for m in _modal().modes if m.kind == "oscillatory")
+
+
+def _frequency_response():
+    return _model().frequency_response([0.5, 1.0, 2.0], ["z_w1"], ["theta_c_ddot", "z_c_ddot"])
+
+
+def _transmissibility():
+    from railride.analysis.frequency_response import transmissibility
+
+    return transmissibility(_model(), "z_c_ddot", "z_w1", np.geomspace(0.3, 5.0, 120))
+
+
+def _peak():
+    return _transmissibility().peaks[0]
+
+
+def _sine_response():
+    from railride.analysis.frequency_response import sine_response
+
+    return sine_response(_model(), "theta_c_ddot", 1.0, 0.01)
+
+
+def _ride_metric():
+    from railride.analysis.random_response import ride_metric
+
+    return ride_metric(_model(), "theta_c_ddot", "erri-low", 120.0)
+
+
+def _output_psd():
+    from railride.analysis.random_response import output_psd
+
+    return output_psd(_model(), "z_c_ddot", "erri-low", 120.0, np.geomspace(0.5, 20, 40), weighting="Wb")
+
+
+def _speed_sweep():
+    from railride.analysis.random_response import speed_sweep
+
+    return speed_sweep(_model(), "theta_c_ddot", "erri-low", [80.0, 120.0])
+
+
+def _simulation():
+    from railride.analysis.time_simulation import simulate, sine_input, time_vector
+
+    t = time_vector(1.0, 100.0)
+    z, v = sine_input(t, 0.01, 1.0)
+    return simulate(_model(), t, {"z_w1": z}, {"z_w1": v})
+
+
+def _signal(seconds=12.0, fs=500.0, seed=0):
+    rng = np.random.default_rng(seed)
+    return rng.normal(0.0, 0.1, int(seconds * fs)), fs
+
+
+def _mean_comfort():
+    from railride.comfort.indices import mean_comfort
+
+    (a, fs), (b, _), (c, _) = _signal(seed=1), _signal(seed=2), _signal(seed=3)
+    return mean_comfort(a, b, c, fs)
+
+
+def _basic_method_check():
+    from railride.comfort.metrics import basic_method_check
+
+    a, fs = _signal()
+    return basic_method_check(a, fs)
+
+
+def _steady_state_amplitude():
+    from railride.comfort.metrics import steady_state_amplitude
+
+    fr = _model().frequency_response([2.0], ["z_w1"], ["z_c_ddot"])
+    return steady_state_amplitude(fr("z_c_ddot", "z_w1")[0], 2.0, 0.01, "Wb")
+
+
+def _measurement():
+    from railride.comfort.measured import Measurement
+
+    (a, fs), (b, _), (c, _) = _signal(seed=1), _signal(seed=2), _signal(seed=3)
+    return Measurement({"x": a, "y": b, "z": c}, fs, "synthetic")
+
+
+def _record_evaluation():
+    from railride.comfort.record import evaluate_record
+
+    return evaluate_record(_measurement(), "z", "Wk")
+
+
+def _mean_comfort_evaluation():
+    from railride.comfort.record import evaluate_mean_comfort
+
+    return evaluate_mean_comfort(_measurement())
+
+
+def _track_profile():
+    from railride.track.spectra import random_profile
+
+    return random_profile("erri-low", 200.0, seed=0)
+
+
+_FAST = dict(popsize=6, maxiter=15, grid_points=5)
+
+
+def _evaluation():
+    from railride.design.optimization import DamperProblem
+
+    return DamperProblem().evaluate(np.array([[1.0, 1.0], [0.0, 0.0]]))
+
+
+def _optimization():
+    from railride.design.optimization import optimize_dampers
+
+    return optimize_dampers(**_FAST)
+
+
+def _pareto():
+    from railride.design.pareto import pareto_front
+
+    return pareto_front("bogie-pitch", points=5)
+
+
+def _sweep():
+    from railride.design.sweeps import sweep
+
+    return sweep(np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 2.0]))
+
+
+def _audit():
+    from railride.paper.equation_audit import audit
+
+    return audit()
+
+
+def _sine_design():
+    from railride.paper.reproduction import sine_design
+    from railride.vehicle.parameters import VehicleParameters
+
+    return sine_design(VehicleParameters(), 1.0, 1.0, duration_s=2.0, fs_hz=100.0)
+
+
+def _reproduction():
+    from railride.paper.reproduction import reproduce
+
+    return reproduce(duration_s=4.0, fs_hz=100.0)
+
+
+BUILDERS = {
+    "ModalAnalysis": _modal, "Mode": _mode, "FrequencyResponse": _frequency_response,
+    "Transmissibility": _transmissibility, "Peak": _peak, "SineResponse": _sine_response,
+    "RideMetric": _ride_metric, "OutputPSD": _output_psd, "SpeedSweep": _speed_sweep,
+    "SimulationResult": _simulation, "MeanComfort": _mean_comfort, "BasicMethodCheck": _basic_method_check,
+    "SteadyStateAmplitude": _steady_state_amplitude, "RecordEvaluation": _record_evaluation,
+    "MeanComfortEvaluation": _mean_comfort_evaluation, "TrackProfile": _track_profile,
+    "Evaluation": _evaluation, "OptimizationResult": _optimization, "ParetoFront": _pareto,
+    "SweepResult": _sweep, "Audit": _audit, "SineDesign": _sine_design, "Reproduction": _reproduction,
+}
+
+
+def _public_dataclasses():
+    out = {}
+    for sub in SUBPACKAGES:
+        ns = importlib.import_module(f"railride.{sub}")
+        for name in ns.__all__:
+            obj = getattr(ns, name)
+            if inspect.isclass(obj) and dataclasses.is_dataclass(obj):
+                out[name] = obj
+    return out
+
+
+PUBLIC = _public_dataclasses()
+_CACHE: dict = {}
+
+
+def _instance(name):
+    if name not in _CACHE:
+        _CACHE[name] = BUILDERS[name]()
+    return _CACHE[name]
+
+
+# ------------------------------------------------------------------ the checks
+def test_every_public_dataclass_is_classified():
+    unclassified = sorted(set(PUBLIC) - set(BUILDERS) - set(NOT_RESULTS) - PENDING - ELSEWHERE)
+    assert not unclassified, f"public dataclasses without a fixture or a reason: {unclassified}"
+    assert set(BUILDERS) <= set(PUBLIC), sorted(set(BUILDERS) - set(PUBLIC))
+    assert len(BUILDERS) >= 20                                  # the table itself is not empty
+
+
+def _check(name, obj):
+    cls = type(obj)
+    problems = []
+    if type(obj).__name__ != name:
+        problems.append(f"fixture built a {type(obj).__name__}")
+    if not cls.__dataclass_params__.frozen:
+        problems.append("not frozen")
+    else:
+        field = dataclasses.fields(obj)[0].name
+        try:
+            setattr(obj, field, getattr(obj, field))
+            problems.append("frozen flag set but assignment worked")
+        except dataclasses.FrozenInstanceError:
+            pass
+    if not hasattr(obj, "to_dict"):
+        problems.append("no to_dict()")
+    else:
+        d = obj.to_dict()
+        try:
+            json.loads(json.dumps(d, allow_nan=False))
+        except (TypeError, ValueError) as exc:
+            problems.append(f"to_dict() is not strict JSON: {exc}")
+        if isinstance(d, dict):
+            stated = TO_DICT_FORM.get(name, {})
+            missing = [f.name for f in dataclasses.fields(obj) if f.name not in d and f.name not in stated]
+            if missing:
+                problems.append(f"to_dict() lacks field(s) {missing}")
+        else:
+            problems.append(f"to_dict() returned a {type(d).__name__}")
+    text = str(obj)
+    if cls.__str__ is object.__str__ or text == repr(obj) or text.startswith(f"{name}("):
+        problems.append("__str__ is the dataclass repr")
+    elif not text.strip():
+        problems.append("__str__ is empty")
+    if name in PLOTTED:
+        plot = getattr(cls, "plot", None)
+        if plot is None:
+            problems.append("no plot() though the plotting layer draws it")
+        elif "..plotting" not in inspect.getsource(plot):
+            problems.append("plot() draws itself instead of delegating to railride.plotting")
+    return problems
+
+
+@pytest.mark.parametrize("name", sorted(BUILDERS))
+def test_result_follows_the_convention(name):
+    problems = _check(name, _instance(name))
+    assert not problems, f"{name}: " + "; ".join(problems)
+
+
+@pytest.mark.parametrize("name", sorted(PLOTTED))
+def test_plot_runs_and_returns_what_it_drew(name):
+    obj = _instance(name)
+    try:
+        drawn = obj.plot()
+        assert drawn is not None
+    finally:
+        plt.close("all")
+
+
+def test_to_dict_numbers_are_the_attributes():
+    """The JSON form carries the same numbers, not a rounded or recomputed copy."""
+    r = _ride_metric()
+    assert r.to_dict()["rms"] == r.rms
+    s = _sweep()
+    assert s.to_dict()["rms"] == np.asarray(s.rms).tolist()
+    fr = _frequency_response()
+    assert fr.to_dict()["magnitude"] == np.abs(fr.response).tolist()
+
+
+def test_plain_turns_non_finite_numbers_into_null():
+    from railride._results import plain
+
+    out = plain({"a": np.array([1.0, np.nan, -np.inf]), "b": (np.int64(2), np.bool_(True)), 3: 1 + 2j})
+    assert out == {"a": [1.0, None, None], "b": [2, True], "3": {"real": 1.0, "imag": 2.0}}
+    json.dumps(out, allow_nan=False)
+
+
+@pytest.mark.parametrize("name", sorted(PENDING & set(PUBLIC)))
+def test_pending_results_gaps_are_known(name):
+    """Classes on another branch: the gaps are listed, not failed (remove from PENDING once fixed)."""
+    cls = PUBLIC[name]
+    gaps = []
+    if not cls.__dataclass_params__.frozen:
+        gaps.append("not frozen")
+    if not hasattr(cls, "to_dict"):
+        gaps.append("no to_dict")
+    if cls.__str__ is object.__str__ or "__str__" not in {k for c in cls.__mro__[:-1] for k in vars(c)}:
+        gaps.append("no __str__")
+    if not gaps:
+        pytest.fail(f"{name} has no class-level gap now: move it to BUILDERS with a fixture")
+    pytest.xfail(f"{name}: " + ", ".join(gaps))
