@@ -571,6 +571,27 @@ class OutputPSD:
 
         return plot_psd([self], ax=ax, weighted=weighted, unweighted=unweighted)
 
+    @property
+    def peaks(self) -> list:
+        """Peaks of the PSD: interior local maxima, largest first (:func:`railride.analysis.peaks.resonance_peaks`).
+
+        Returns
+        -------
+        list of Peak
+            ``frequency_hz`` [Hz] and ``magnitude`` [(unit)^2/Hz]; empty on a
+            grid of fewer than three frequencies or without an interior maximum.
+        """
+        from .peaks import resonance_peaks
+
+        if np.size(self.frequency_hz) < 3:
+            return []
+        return resonance_peaks(self.frequency_hz, self.psd)
+
+    @property
+    def indices(self) -> dict:
+        """The comfort indices that apply to :attr:`rms`, under their honest names (:func:`comfort_indices`)."""
+        return comfort_indices(self.rms, self.output, self.weighting, self.unit)
+
     def to_dict(self) -> dict:
         return plain({"frequency_hz": self.frequency_hz, "psd": self.psd,
                       "psd_unweighted": self.psd_unweighted, "rms": self.rms, "output": self.output,

@@ -28,9 +28,8 @@ def register(sub):
 
 
 def run(args):
-    from ..analysis.peaks import resonance_peaks
     from ..analysis.random_response import output_psd
-    from ..comfort.naming import comfort_indices, index_label
+    from ..comfort.naming import index_label
 
     figure_from_args(args)
     f = frequency_grid_from_args(args)
@@ -52,8 +51,8 @@ def run(args):
             fig, ax = plt.subplots(figsize=(8, 5))
             plot_psd(results, ax=ax)
             save_figure(fig, tmp)
-    peaks = [resonance_peaks(f, r.psd) if len(f) >= 3 else [] for r in results]
-    indices = [comfort_indices(r.rms, r.output, r.weighting, r.unit) for r in results]
+    peaks = [r.peaks for r in results]
+    indices = [r.indices for r in results]
     if args.json:
         emit_json({"output": args.output, "track": track.name, "weighting": args.weighting,
                    "unit": results[0].unit, "frequency_hz": f,
