@@ -13,7 +13,6 @@ from typing import TYPE_CHECKING
 from .._atomic import atomic_outputs, atomic_path
 from .._errors import ParameterError
 from .._limits import MAX_GRID_CELLS, MAX_POINTS, check_count
-from .._results import plain
 from .._textio import shorten
 from ..vehicle.parameters import DEFAULT_PARAMETER_SET, PARAMETER_SETS, VehicleParameters
 from ._choices import FORMULATIONS
@@ -285,6 +284,8 @@ def model_from_args(args) -> HalfVehicle:
 
 def to_jsonable(obj):
     """Convert numpy types, tuples and non-finite floats for strict JSON (:func:`railride._results.plain`)."""
+    from .._results import plain   # imports numpy: not at module level, so that --help stays light
+
     return plain(obj)
 
 
