@@ -287,23 +287,10 @@ def model_from_args(args) -> HalfVehicle:
 
 
 def to_jsonable(obj):
-    """Convert numpy types, tuples and non-finite floats for strict JSON."""
-    import numpy as np
+    """Convert numpy types, tuples and non-finite floats for strict JSON (:func:`railride._results.plain`)."""
+    from .._results import plain   # imports numpy: not at module level, so that --help stays light
 
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
+    return plain(obj)
 
 
 def provenance(args=None) -> dict:
