@@ -58,14 +58,18 @@ NOT_RESULTS = {
 #: package and the study evaluation): their class-level gaps are reported as
 #: expected failures; a class whose gaps are gone fails, so that it moves to
 #: :data:`BUILDERS`.
-PENDING = {"ActiveEvaluation", "ActuatorForces", "ControllerDesign", "ActiveResult", "FlexibilityResult",
-           "StudyResult"}
+PENDING = {"ActiveResult", "FlexibilityResult", "StudyResult"}
 #: Results of the study evaluation (another branch) that meet the class-level
 #: convention; their instances need a whole study evaluation (tests/test_study.py).
 ELSEWHERE = {"ComfortValue", "DesignComparison"}
 
 #: Fields that ``to_dict`` deliberately gives in another form or leaves out.
 TO_DICT_FORM = {
+    "ActiveEvaluation": {k: "flattened as <output>_<metric> keys (the CLI's JSON form, ActiveEvaluation.metrics)"
+                         for k in ("sperling_rms", "sperling_wz", "rms", "deflection_rms_m", "we_rms")},
+    "ActuatorForces": {"rms_n": "as actuator_force_rms_n"},
+    "ControllerDesign": {"plant": "as layout and actuators", "closed_loop": "as closed_loop_states and poles",
+                         "problem": "a problem definition, not a result"},
     "FrequencyResponse": {"response": "as magnitude and phase_deg"},
     "Transmissibility": {"response": "as magnitude and phase_deg"},
     "Mode": {"eigenvalue": "as eigenvalue_real and eigenvalue_imag"},
@@ -247,7 +251,34 @@ def _reproduction():
     return reproduce(duration_s=4.0, fs_hz=100.0)
 
 
+def _controller_design():
+    from railride.active.lqr import lqr_design
+    from railride.active.plants import actuated_plant
+
+    return lqr_design(actuated_plant(_model(), "secondary-vertical"), rho=1e-3)
+
+
+def _active_evaluation():
+    from railride.active.evaluation import evaluate_controller
+
+    return evaluate_controller(_instance("ControllerDesign"), "erri-low", 120.0)
+
+
+def _actuator_forces():
+    from railride.active.evaluation import evaluate_controller
+
+    return evaluate_controller(_instance("ControllerDesign"), "erri-low", 120.0, forces_only=True)
+
+
+def _active_comparison():
+    from railride.active.evaluation import compare_with_passive
+
+    return compare_with_passive(_instance("ControllerDesign"), "erri-low", 120.0)
+
+
 BUILDERS = {
+    "ControllerDesign": _controller_design, "ActiveEvaluation": _active_evaluation,
+    "ActuatorForces": _actuator_forces, "ActiveComparison": _active_comparison,
     "ModalAnalysis": _modal, "Mode": _mode, "FrequencyResponse": _frequency_response,
     "Transmissibility": _transmissibility, "Peak": _peak, "SineResponse": _sine_response,
     "RideMetric": _ride_metric, "OutputPSD": _output_psd, "SpeedSweep": _speed_sweep,

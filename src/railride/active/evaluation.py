@@ -85,7 +85,7 @@ def _io_system(cl: control.StateSpace) -> control.StateSpace:
 
 
 
-@dataclass
+@dataclass(frozen=True)
 class ActiveEvaluation:
     """Ride, force and deflection RMS of one closed loop under a track.
 
@@ -152,6 +152,22 @@ class ActiveEvaluation:
         out["closed_loop_max_real_pole"] = self.max_real_pole
         return out
 
+    def to_dict(self) -> dict:
+        """JSON-ready: the case, the controller's parameter, :meth:`metrics` and the poles."""
+        from .._results import plain
+
+        return plain({"controller": self.controller, "layout": self.layout, "track": self.track,
+                      "speed_kmh": self.speed_kmh, "parameter": self.parameter, **self.metrics(),
+                      "poles": np.asarray(self.poles)})
+
+    def __str__(self) -> str:
+        floors = ", ".join(f"{o} {v:.4g} m/s^2" for o, v in self.sperling_rms.items())
+        forces = ", ".join(f"{f:.4g}" for f in self.actuator_force_rms_n) or "none"
+        par = "" if self.parameter is None else f", parameter {self.parameter:.4g}"
+        return (f"{self.controller} on {self.layout}{par}, {self.track} at {self.speed_kmh:g} km/h: "
+                f"Sperling-weighted RMS {floors}; actuator force RMS [N] {forces}; "
+                f"max Re(pole) {self.max_real_pole:.4g} 1/s")
+
 
 
 @dataclass(frozen=True)
@@ -182,6 +198,10 @@ class ActuatorForces:
     def to_dict(self) -> dict:
         """JSON-ready ``{"actuators": [...], "actuator_force_rms_n": [...]}``."""
         return {"actuators": list(self.actuators), "actuator_force_rms_n": list(self.rms_n)}
+
+    def __str__(self) -> str:
+        body = ", ".join(f"{a} {f:.4g} N" for a, f in zip(self.actuators, self.rms_n)) or "no actuators"
+        return f"actuator force RMS: {body}"
 
     def __iter__(self):
         return iter(self.rms_n)

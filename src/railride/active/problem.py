@@ -348,7 +348,7 @@ def evaluation_outputs(plant: ActuatedPlant) -> list[str]:
 
 
 
-@dataclass
+@dataclass(frozen=True)
 class ControllerDesign:
     """A controller and its closed loop on an actuated plant.
 
@@ -388,6 +388,27 @@ class ControllerDesign:
         """Largest real part of the closed-loop poles (< 0: stable). [1/s]"""
         p = self.poles
         return float(p.real.max()) if p.size else -math.inf
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary: controller, layout, parameter, gain, poles and ``info``.
+
+        The plant and the closed loop are state-space objects and are
+        described by their layout, sizes and poles, not serialised.
+        """
+        from .._results import plain
+
+        return plain({"controller": self.controller, "layout": self.plant.layout,
+                      "actuators": list(self.plant.actuators), "parameter": self.parameter,
+                      "closed_loop_states": int(self.closed_loop.nstates),
+                      "gain": None if self.gain is None else np.asarray(self.gain),
+                      "poles": self.poles, "max_real_pole": self.max_real_pole,
+                      "info": {k: v for k, v in self.info.items() if isinstance(v, (int, float, str, np.ndarray))}})
+
+    def __str__(self) -> str:
+        par = "" if self.parameter is None else f", parameter {self.parameter:.4g}"
+        stable = "stable" if self.max_real_pole < 0 else "NOT stable"
+        return (f"{self.controller} controller on {self.plant.layout} ({', '.join(self.plant.actuators)}){par}: "
+                f"{self.closed_loop.nstates}-state closed loop, {stable} (max Re(pole) {self.max_real_pole:.4g} 1/s)")
 
 
 
