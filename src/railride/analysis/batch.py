@@ -58,7 +58,7 @@ from .._validate import positive_float
 from ..vehicle.suspension import WHEEL_INPUTS
 from ._spectral import check_grid, integration_grid, psd_variance
 from .affine import AffineHalfVehicle
-from .residue import _branch_residues, _filter_fractions, _residue_terms, _weighting_fractions, _weighting_gain
+from .residue import _branch_residues, _conjugate_closed, _filter_fractions, _residue_terms, _weighting_fractions, _weighting_gain
 
 __all__ = ['CASES', 'TRACK_METHODS', 'SineCase', 'TrackCase', 'ResponseEvaluator']
 
@@ -301,6 +301,11 @@ class ResponseEvaluator:
             try:
                 self._filter = _filter_fractions(spectrum, case.speed_kmh)
                 self._fractions = {w: _weighting_fractions(w) for w in {w for _, w in self.signals if w}}
+                # the plant's poles are those of a real matrix (exact conjugate pairs): the residue
+                # sum can run over half of them where the filter's and the weighting's do too
+                self._conjugate = {w: _conjugate_closed(self._filter)
+                                   and (w is None or _conjugate_closed(self._fractions[w]))
+                                   for w in {w for _, w in self.signals}}
             except ModelError:
                 if requested == "residue":
                     raise
@@ -500,9 +505,25 @@ class ResponseEvaluator:
         nk = np.abs(Kt).max(axis=(1, 2))
         nc = np.abs(Ct).max(axis=(1, 2))
         nk[nk == 0], nc[nc == 0] = 1.0, 1.0
-        sv, Vh = np.linalg.svd(np.concatenate([Kt / nk[:, None, None], Ct / nc[:, None, None]], axis=1))[1:]
+        Kn, Cn = Kt / nk[:, None, None], Ct / nc[:, None, None]
         n_dof = Kt.shape[1]
-        rigid = (sv < _RIGID_TOL).sum(axis=1)
+        g = Kt.shape[0]
+        # Cheap exclusion first: sigma_min([K; C]) >= sigma_min(K + C) / sqrt(2) (triangle
+        # inequality), and for a symmetric K + C that is its smallest |eigenvalue| (eigvalsh,
+        # roundoff ~1e-16 against the 2 sqrt(2) _RIGID_TOL margin). Designs it does not clear
+        # (zero weights, or an unsymmetric K, C) get the SVD that counts the rigid directions.
+        S = Kn + Cn
+        sym = np.abs(S - np.swapaxes(S, 1, 2)).max(axis=(1, 2)) <= 1e-14 * np.abs(S).max(axis=(1, 2))
+        cleared = np.zeros(g, dtype=bool)
+        if sym.any():
+            with np.errstate(invalid="ignore"):
+                cleared[sym] = np.abs(np.linalg.eigvalsh(S[sym])).min(axis=1) >= 2 * math.sqrt(2) * _RIGID_TOL
+        rigid = np.zeros(g, dtype=int)
+        check = np.flatnonzero(~cleared)
+        Vh = np.empty((g, n_dof, n_dof))
+        if check.size:
+            sv, Vh[check] = np.linalg.svd(np.concatenate([Kn[check], Cn[check]], axis=1))[1:]
+            rigid[check] = (sv < _RIGID_TOL).sum(axis=1)
         for i in np.flatnonzero(rigid):                     # is the deflation exact for this design?
             Un = Vh[i, n_dof - rigid[i]:]                     # (r, n), orthonormal rows
             ok = (np.abs(Un @ Kt[i]).max() <= 1e3 * _RIGID_TOL * nk[i]
@@ -515,7 +536,9 @@ class ResponseEvaluator:
             idx = np.flatnonzero(rigid == r)
             if r == n_dof:
                 continue                                      # the whole block is rigid: no response
-            if r == 0:
+            if r == 0 and idx.size == g:                      # every design whole: no copies
+                Kr, Cr, Kur, Cur, Cqr, Cvr, Car = Kt, Ct, Kut, Cut, Cqt, Cvt, Cat
+            elif r == 0:
                 Kr, Cr, Kur, Cur, Cqr, Cvr, Car = (x[idx] for x in (Kt, Ct, Kut, Cut, Cqt, Cvt, Cat))
             else:
                 U = Vh[idx, :n_dof - r]                       # (G, n, n_dof): U' of the docstring
@@ -524,8 +547,9 @@ class ResponseEvaluator:
                 Kur, Cur = U @ Kut[idx], U @ Cut[idx]
                 Cqr, Cvr, Car = Cqt[idx] @ Ut, Cvt[idx] @ Ut, Cat[idx] @ Ut
             # unit masses in eta: states eta and w = eta' - C~_u u
+            z = zero if idx.size == g else zero[idx]
             A, B, Cs, D, E = second_order_realization(np.ones(Kr.shape[1]), Kr, Cr, Kur, Cur,
-                                                      Cqr, Cvr, Car, zero[idx], zero[idx])
+                                                      Cqr, Cvr, Car, z, z)
             yield idx, A, B, Cs, D, E
 
     def _track_chunk_residue(self, theta):
@@ -556,21 +580,28 @@ class ResponseEvaluator:
         nv, nvi = np.zeros(n), np.zeros(n)
         fill = np.zeros(n, dtype=int)
         for idx, A, B, Cs, Db, Eb in self._track_systems(theta):
-            D[idx] += Db
-            E[idx] += Eb
+            whole = idx.size == n                       # every design: slices, no fancy indexing
+            at = slice(None) if whole else idx
+            D[at] += Db
+            E[at] += Eb
             lb, V = np.linalg.eig(A)
             Vi = _inverse_each(V)
             with np.errstate(over="ignore", invalid="ignore"):
-                nv[idx] += np.einsum("gij,gij->g", V, V.conj()).real
-                nvi[idx] += np.einsum("gij,gij->g", Vi, Vi.conj()).real
+                nv[at] += np.einsum("gij,gij->g", V, V.conj()).real
+                nvi[at] += np.einsum("gij,gij->g", Vi, Vi.conj()).real
             m = A.shape[1]
             CV = Cs @ V                                                       # (G, n_out, m)
             VB = np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2)                     # (G, 4, m)
-            cols = fill[idx][:, None] + np.arange(m)[None, :]                 # (G, m)
-            lam[idx[:, None], cols] = lb
-            rho[idx[:, None, None, None], np.arange(n_out)[None, :, None, None],
-                np.arange(4)[None, None, :, None], cols[:, None, None, :]] = CV[:, :, None, :] * VB[:, None, :, :]
-            fill[idx] += m
+            f0 = fill[idx]
+            if whole and (f0 == f0[0]).all():
+                lam[:, f0[0]:f0[0] + m] = lb
+                rho[:, :, :, f0[0]:f0[0] + m] = CV[:, :, None, :] * VB[:, None, :, :]
+            else:
+                cols = f0[:, None] + np.arange(m)[None, :]                    # (G, m)
+                lam[idx[:, None], cols] = lb
+                rho[idx[:, None, None, None], np.arange(n_out)[None, :, None, None],
+                    np.arange(4)[None, None, :, None], cols[:, None, None, :]] = CV[:, :, None, :] * VB[:, None, :, :]
+            fill[at] += m
         with np.errstate(over="ignore", invalid="ignore"):
             cond = np.sqrt(nv * nvi)
         usable = np.isfinite(cond)
@@ -590,7 +621,7 @@ class ResponseEvaluator:
             rj = np.where(marginal[:, None, :], 0.0, rj)
             wt = self._fractions[w] if w else None
             poles, res = _branch_residues(lam, rj, D[:, j], E[:, j], filt, wt)
-            var, bound = _residue_terms(poles, res, self.delays)
+            var, bound = _residue_terms(poles, res, self.delays, self._conjugate[w])
             with np.errstate(invalid="ignore"):
                 good = ok & np.isfinite(var) & (var > 0) & (eps * cond * bound <= self.residue_rtol * var)
                 # an output the track does not reach at all (e.g. the force of a damper of zero

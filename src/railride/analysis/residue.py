@@ -46,34 +46,103 @@ def _filter_fractions(spectrum, speed_kmh) -> PartialFractions:
 
 
 
-def _residue_terms(poles, residues, delays):
+def _lag_groups(tau):
+    """The wheel pairs ``a <= b`` (delays sorted) grouped by their lag ``tau_b - tau_a``.
+
+    Returns ``(lags, weight)``: the distinct lags, shape (D,), ``lags[0] =
+    0``, and ``weight`` (D, n, n) with ``weight[d, a, b]`` the pair's
+    multiplicity (1 for ``a = b``, 2 otherwise) where its lag is ``lags[d]``.
+    Lags that differ by roundoff only (4 eps of the largest delay) share one
+    group (their mean); ``e^(lambda d)`` then changes by ``|lambda| 4 eps
+    tau``, far below the roundoff of the variance.
+    """
+    n = tau.size
+    order = np.argsort(tau, kind="stable")
+    tol = 4 * np.finfo(float).eps * max(float(np.abs(tau).max()), 1e-300)
+    lags, members = [0.0], [[]]
+    for a_pos, a in enumerate(order):
+        for b in order[a_pos:]:
+            d = float(tau[b] - tau[a])
+            w = 1.0 if a == b else 2.0
+            for g, lag in enumerate(lags):
+                if abs(d - lag) <= tol:
+                    members[g].append((a, b, w, d))
+                    break
+            else:
+                lags.append(d)
+                members.append([(a, b, w, d)])
+    weight = np.zeros((len(lags), n, n))
+    for g, mem in enumerate(members):
+        for a, b, w, _ in mem:
+            weight[g, a, b] = w
+        if g:
+            lags[g] = float(np.mean([d for *_, d in mem]))
+    return np.array(lags), weight
+
+
+
+def _conjugate_closed(fractions) -> bool:
+    """True if the poles of ``fractions`` (a :class:`PartialFractions`) come in exactly conjugate
+    pairs with conjugate residues (relative 1e-12), real poles with real residues."""
+    p, c = fractions.poles, fractions.residues
+    scale = max(float(np.abs(c).max()), 1e-300) if c.size else 1.0
+    for k in range(p.size):
+        partner = np.flatnonzero(p == np.conj(p[k]))
+        if partner.size != 1 or abs(c[partner[0]] - np.conj(c[k])) > 1e-12 * scale:
+            return False
+    return True
+
+
+
+def _residue_terms(poles, residues, delays, conjugate=False):
     """Variance by residues and the sum of the magnitudes of its terms.
 
     See :func:`residue_variance`; returns ``(variance, bound)``, both shape
     (N,), where ``bound = sum_kl (sum_i |r_ik|)(sum_j |r_jl|) / |lambda_k +
     lambda_l|`` bounds every term (the roundoff of the variance is about
     ``eps`` times it).
+
+    With ``conjugate=True`` the caller guarantees that every design's poles
+    are closed under conjugation (complex poles in exactly conjugate pairs,
+    as LAPACK returns the eigenvalues of a real matrix) with conjugate
+    residues (to roundoff). The term of pole ``conj(lambda_k)`` is then the
+    conjugate of that of ``lambda_k``: the outer sum runs over the poles
+    with ``Im >= 0`` only, those with ``Im > 0`` counted twice (real part),
+    which halves the work; the inner sum (``T_j(-lambda_k)``) still runs
+    over all poles.
     """
     lam = np.asarray(poles, dtype=complex)
     r = np.asarray(residues, dtype=complex)
     tau = np.asarray(delays, dtype=float)
-    inv = 1.0 / (lam[:, :, None] + lam[:, None, :])                           # (N, L, L)
-    Q = np.einsum("njl,nkl->njk", r, inv)                                     # T_j(-lambda_k) = -Q
-    order = np.argsort(tau, kind="stable")
-    first, second, weight, lag = [], [], [], []
-    for a_pos, a in enumerate(order):
-        for b in order[a_pos:]:
-            first.append(a)
-            second.append(b)
-            weight.append(1.0 if a == b else 2.0)
-            lag.append(tau[b] - tau[a])
-    lag = np.array(lag)
-    with np.errstate(under="ignore"):
-        decay = np.exp(lam[:, None, :] * lag[None, :, None])                  # (N, pairs, L)
-    terms = -np.sum(r[:, first, :] * Q[:, second, :] * decay, axis=2)        # (N, pairs)
-    var = terms.real @ np.array(weight)
+    if conjugate:
+        lower = lam.imag < 0
+        order = np.argsort(lower, axis=1, kind="stable")                      # Im >= 0 first
+        n_half = int((~lower).sum(axis=1).max()) if lam.size else 0
+        order = order[:, :n_half]
+        lam_k = np.take_along_axis(lam, order, axis=1)                        # (N, K)
+        r_k = np.take_along_axis(r, order[:, None, :], axis=2)                # (N, n, K)
+        mult = np.where(lam_k.imag > 0, 2.0, np.where(lam_k.imag == 0, 1.0, 0.0))
+    else:
+        lam_k, r_k, mult = lam, r, np.ones(lam.shape)
+    inv = 1.0 / (lam_k[:, :, None] + lam[:, None, :])                         # (N, K, L)
+    Q = r @ np.swapaxes(inv, 1, 2)                                            # (N, n, K); T_j(-lambda_k) = -Q
+    lags, weight = _lag_groups(tau)
+    # sum over the wheel pairs of each lag first, then one exponential per lag and pole
+    total = np.zeros(lam_k.shape, dtype=complex)
+    for g in range(lags.size):
+        acc = np.zeros(lam_k.shape, dtype=complex)
+        for a, b in zip(*np.nonzero(weight[g])):
+            prod = r_k[:, a] * Q[:, b]
+            acc += prod if weight[g, a, b] == 1.0 else weight[g, a, b] * prod
+        if g == 0:
+            total += acc                                                       # lag 0: e^0 = 1
+        else:
+            with np.errstate(under="ignore"):
+                total += np.exp(lam_k * lags[g]) * acc
+    var = -(total.real * mult).sum(axis=1)
     ra = np.abs(r).sum(axis=1)                                                # (N, L)
-    bound = np.einsum("nk,nkl,nl->n", ra, np.abs(inv), ra)
+    ra_k = np.abs(r_k).sum(axis=1) * mult                                     # (N, K)
+    bound = np.einsum("nk,nk->n", ra_k, (np.abs(inv) @ ra[:, :, None])[:, :, 0])
     return var, bound
 
 
