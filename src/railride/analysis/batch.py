@@ -205,6 +205,36 @@ def _inverse_each(V):
 
 
 
+def _left_eigenvectors(A, lam, V):
+    """``V^-1`` of ``A = [[0, I], [-K, -C]]`` (unit masses) from its right eigenvectors.
+
+    Where ``K`` and ``C`` are symmetric (every design of the Lagrange
+    assembly, mass-normalised), ``P(lambda) = lambda^2 + lambda C + K`` is
+    symmetric, so with ``v_k = [x_k; lambda_k x_k]`` the left eigenvector is
+    ``y_k = [(lambda_k + C) x_k; x_k]`` and row ``k`` of ``V^-1`` is
+    ``y_k^T / (y_k^T v_k)``, ``y_k^T v_k = x_k^T C x_k + 2 lambda_k x_k^T
+    x_k`` (no inversion). A (nearly) defective eigenvalue makes that
+    denominator (nearly) zero: ``V^-1`` and the caller's ``cond(V)`` estimate
+    become huge or infinite and the design falls back. Unsymmetric blocks
+    (formulation ``"paper"``) are inverted (:func:`_inverse_each`).
+    """
+    m = A.shape[1] // 2
+    K, C = -A[:, m:, :m], -A[:, m:, m:]
+    scale = np.maximum(np.abs(K).max(axis=(1, 2)), np.abs(C).max(axis=(1, 2)))
+    asym = np.maximum(np.abs(K - np.swapaxes(K, 1, 2)).max(axis=(1, 2)),
+                      np.abs(C - np.swapaxes(C, 1, 2)).max(axis=(1, 2)))
+    if not np.all(asym <= 1e-13 * scale):
+        return _inverse_each(V)
+    X = V[:, :m, :]                                                   # (G, m, 2m)
+    CX = C @ X
+    Y = CX + X * lam[:, None, :]                                      # (lambda_k + C) x_k
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
+        Vi = np.concatenate([Y, X], axis=1) / d[:, None, :]          # column k: y_k / d_k
+    return np.swapaxes(Vi, 1, 2)
+
+
+
 class ResponseEvaluator:
     """RMS responses of many designs at once, for one excitation case.
 
@@ -483,21 +513,51 @@ class ResponseEvaluator:
             of a design is ``H(s) = sum over its blocks of Cs (s - A)^-1 B + D
             + E s``, plus the direct terms of :meth:`_direct_terms`.
         """
-        K, C, Ku, Cu, Cq, Cv, Ca, Du, Dv = self._vertical_matrices(theta)
-        Q, blocks = self.model.modal_blocks()
-        h = 1.0 / np.sqrt(self.model.m_diag)
-        hQ = h[:, None] * Q                                   # q = M^-1/2 Q r
-        Kt, Ct = hQ.T @ K @ hQ, hQ.T @ C @ hQ
-        Kut, Cut = hQ.T @ Ku, hQ.T @ Cu
-        Cqt, Cvt, Cat = Cq @ hQ, Cv @ hQ, Ca @ hQ
-        zero = np.zeros_like(Du)
-        for blk in blocks:
-            yield from self._block_systems(Kt[:, blk, blk], Ct[:, blk, blk], Kut[:, blk], Cut[:, blk],
-                                           Cqt[:, :, blk], Cvt[:, :, blk], Cat[:, :, blk], zero)
+        theta = np.asarray(theta, dtype=float)
+        zero = np.zeros((theta.shape[0], len(self.outputs), len(_VERTICAL)))
+        for parts in self._block_parts():
+            Kt, Ct, Kut, Cut, Cqt, Cvt, Cat = (x0[None] + np.tensordot(theta, dx, axes=(1, 0))
+                                               for x0, dx in parts)
+            yield from self._block_systems(Kt, Ct, Kut, Cut, Cqt, Cvt, Cat, zero)
+
+    def _block_parts(self):
+        """The affine parts ``(x0, dx)`` of ``K~, C~, K~_u, C~_u, C~_q, C~_v, C~_a`` of every block.
+
+        Rotated once per evaluator (``x~ = hQ' x hQ`` etc., ``hQ = M^-1/2
+        Q``): a design's block matrices are then ``x0 + sum_i theta_i dx_i``,
+        the same affine combination as :meth:`AffineHalfVehicle.matrices`
+        followed by the rotation, without the rotation per design.
+        """
+        if getattr(self, "_parts_cache", None) is None:
+            m = self.model
+            Q, blocks = m.modal_blocks()
+            hQ = (1.0 / np.sqrt(m.m_diag))[:, None] * Q                 # q = M^-1/2 Q r
+            sel = [m.output_index(o) for o in self.outputs]
+
+            def rot(parts, f):
+                x0, dx = parts
+                return f(x0), np.array([f(d) for d in dx])
+
+            K = rot(m._K, lambda x: hQ.T @ x @ hQ)
+            C = rot(m._C, lambda x: hQ.T @ x @ hQ)
+            Ku = rot(m._Ku, lambda x: hQ.T @ x[:, _VERTICAL])
+            Cu = rot(m._Cu, lambda x: hQ.T @ x[:, _VERTICAL])
+            Cq, Cv, Ca = (rot(m._out[i], lambda x: x[sel] @ hQ) for i in range(3))
+            cache = []
+            for blk in blocks:
+                cache.append(((K[0][blk, blk], K[1][:, blk, blk]), (C[0][blk, blk], C[1][:, blk, blk]),
+                              (Ku[0][blk], Ku[1][:, blk]), (Cu[0][blk], Cu[1][:, blk]),
+                              (Cq[0][:, blk], Cq[1][:, :, blk]), (Cv[0][:, blk], Cv[1][:, :, blk]),
+                              (Ca[0][:, blk], Ca[1][:, :, blk])))
+            self._parts_cache = [tuple((np.ascontiguousarray(a), np.ascontiguousarray(b)) for a, b in c)
+                                 for c in cache]
+        return self._parts_cache
 
     def _direct_terms(self, theta):
         """The output's own feedthrough ``D_u`` and ``D_v`` (G, n_out, 4), vertical wheels."""
-        Du, Dv = self.model.output_matrices(self.outputs, theta)[3:]
+        m = self.model
+        sel = [m.output_index(o) for o in self.outputs]
+        Du, Dv = (m._combine(m._out[i], np.asarray(theta, dtype=float), sel) for i in (3, 4))
         return Du[:, :, _VERTICAL], Dv[:, :, _VERTICAL]
 
     @staticmethod
@@ -585,7 +645,7 @@ class ResponseEvaluator:
             D[at] += Db
             E[at] += Eb
             lb, V = np.linalg.eig(A)
-            Vi = _inverse_each(V)
+            Vi = _left_eigenvectors(A, lb, V)
             with np.errstate(over="ignore", invalid="ignore"):
                 nv[at] += np.einsum("gij,gij->g", V, V.conj()).real
                 nvi[at] += np.einsum("gij,gij->g", Vi, Vi.conj()).real

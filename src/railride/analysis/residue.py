@@ -114,19 +114,31 @@ def _residue_terms(poles, residues, delays, conjugate=False):
     lam = np.asarray(poles, dtype=complex)
     r = np.asarray(residues, dtype=complex)
     tau = np.asarray(delays, dtype=float)
-    if conjugate:
-        lower = lam.imag < 0
-        order = np.argsort(lower, axis=1, kind="stable")                      # Im >= 0 first
-        n_half = int((~lower).sum(axis=1).max()) if lam.size else 0
-        order = order[:, :n_half]
-        lam_k = np.take_along_axis(lam, order, axis=1)                        # (N, K)
-        r_k = np.take_along_axis(r, order[:, None, :], axis=2)                # (N, n, K)
-        mult = np.where(lam_k.imag > 0, 2.0, np.where(lam_k.imag == 0, 1.0, 0.0))
-    else:
-        lam_k, r_k, mult = lam, r, np.ones(lam.shape)
+    lags, weight = _lag_groups(tau)
+    if not conjugate:
+        return _residue_sum(lam, r, lam, r, np.ones(lam.shape), lags, weight)
+    lower = lam.imag < 0
+    order = np.argsort(lower, axis=1, kind="stable")                          # Im >= 0 first
+    n_half = (~lower).sum(axis=1)
+    var, bound = np.empty(lam.shape[0]), np.empty(lam.shape[0])
+    # designs with many real poles (overdamped modes) have more poles with Im >= 0: group the
+    # designs by that count so that none pays for another's
+    for k in np.unique(n_half):
+        idx = np.flatnonzero(n_half == k)
+        sub = order[idx, :k]
+        lam_i, r_i = lam[idx], r[idx]
+        lam_k = np.take_along_axis(lam_i, sub, axis=1)                        # (G, K)
+        r_k = np.take_along_axis(r_i, sub[:, None, :], axis=2)                # (G, n, K)
+        mult = np.where(lam_k.imag > 0, 2.0, 1.0)
+        var[idx], bound[idx] = _residue_sum(lam_i, r_i, lam_k, r_k, mult, lags, weight)
+    return var, bound
+
+
+
+def _residue_sum(lam, r, lam_k, r_k, mult, lags, weight):
+    """:func:`_residue_terms` over the outer poles ``lam_k`` (multiplicities ``mult``)."""
     inv = 1.0 / (lam_k[:, :, None] + lam[:, None, :])                         # (N, K, L)
     Q = r @ np.swapaxes(inv, 1, 2)                                            # (N, n, K); T_j(-lambda_k) = -Q
-    lags, weight = _lag_groups(tau)
     # sum over the wheel pairs of each lag first, then one exponential per lag and pole
     total = np.zeros(lam_k.shape, dtype=complex)
     for g in range(lags.size):
