@@ -196,12 +196,22 @@ class FEVehicle:
 
     def floor_accel(self, f_hz, x, inputs=range(4)):
         """Vertical floor acceleration at x (rearward) per wheel input, shape (n_in, n_f)."""
+        return self.floor_accels(f_hz, [x], inputs)[0]
+
+    def floor_accels(self, f_hz, xs, inputs=range(4)):
+        """:meth:`floor_accel` at several points from one solve per frequency, shape (n_x, n_in, n_f)."""
         w = 2 * np.pi * np.asarray(f_hz)
-        Z = -(w[:, None, None] ** 2) * self.M + 1j * w[:, None, None] * self.C + self.K
-        F = self.Ku[:, list(inputs)][None] + 1j * w[:, None, None] * self.Cu[:, list(inputs)][None]
-        Q = np.linalg.solve(Z, F)
-        Nw, _ = self.interp(x)
-        return (-(w[:, None] ** 2) * (Q[:, :self.nb, :].transpose(0, 2, 1) @ Nw)).T
+        Q = []
+        for ws in np.array_split(w, max(1, w.size // 500)):      # ~0.2 GB of systems at a time
+            Z = -(ws[:, None, None] ** 2) * self.M + 1j * ws[:, None, None] * self.C + self.K
+            F = self.Ku[:, list(inputs)][None] + 1j * ws[:, None, None] * self.Cu[:, list(inputs)][None]
+            Q.append(np.linalg.solve(Z, F))
+        Q = np.concatenate(Q)
+        out = []
+        for x in xs:
+            Nw, _ = self.interp(x)
+            out.append((-(w[:, None] ** 2) * (Q[:, :self.nb, :].transpose(0, 2, 1) @ Nw)).T)
+        return np.array(out)
 
     def frequencies_hz(self):
         from scipy.linalg import eigh
@@ -249,8 +259,9 @@ def test_fe_assembly_floor_responses_match_the_modal_model(fe):
     # xi = 3 m 1.3e-2, 3.1e-3, 2.7e-4; pivot -8.75 m 2.5e-2, 5.1e-3, 1.2e-3; xi = 12 m
     # 9.2e-3, 2.1e-3, 1.8e-4. The FE mesh itself: 80 vs 160 elements differ by 4e-7.
     # Tolerances: 1e-2 for N = 5, 2e-3 for N = 10, and the error must fall with N.
-    for xi in (0.0, 3.0, -8.75, 12.0):
-        ref = fe.floor_accel(f, -xi)                   # test frame: x = -xi
+    points = (0.0, 3.0, -8.75, 12.0)
+    refs = fe.floor_accels(f, [-xi for xi in points])  # test frame: x = -xi; one FE solve for all
+    for xi, ref in zip(points, refs):
         errs = []
         for n in (3, 5, 10):
             got = HalfVehicle(flexible(n)).frequency_response(f, inputs=ins, outputs=[f"floor@{xi}"]).response[0]
@@ -298,8 +309,19 @@ def _quadrature_rms(H, f, speed=120.0):
 
 @pytest.fixture(scope="module")
 def ride_numbers(fe):
+    from scipy.interpolate import CubicSpline
+
     f = np.linspace(0.01, 60.0, 24000)            # 2.5 mHz steps: resolves the 1.7 Hz delay ripple
-    H_fe = fe.floor_accel(f, 0.0)
+    # The FE reference (169 DOFs, one dense complex solve per frequency) is solved directly at
+    # 4,000 frequencies (15 mHz steps, >= 20 per half-power band of the 2 %-damped 9 Hz mode) and
+    # its per-wheel response, smooth without the delays, interpolated by a cubic spline onto the
+    # quadrature grid (the delays are applied exactly in _quadrature_rms). Measured against the
+    # direct solve at 600 random grid frequencies: at most 1.2e-7 of the peak response; the RMS
+    # differs from that of the all-direct 24,000-point solve by 2e-9 (relative), far below the
+    # 1e-3 tolerance. Cost: 6x fewer FE solves (the direct grid was ~100 s of the suite, and its
+    # 24,000 systems at once ~11 GB; floor_accels now solves 500 frequencies at a time).
+    f_fe = np.linspace(0.01, 60.0, 4000)
+    H_fe = CubicSpline(f_fe, fe.floor_accel(f_fe, 0.0), axis=1)(f)
     m = HalfVehicle(flexible(5))
     H_mod = m.frequency_response(f, inputs=["z_w1", "z_w2", "z_w3", "z_w4"], outputs=["z_centre_ddot"]).response[0]
     return _quadrature_rms(H_fe, f), _quadrature_rms(H_mod, f), m
