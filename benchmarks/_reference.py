@@ -18,8 +18,15 @@ import time
 REFERENCE_US = 310.0
 
 
-def reference_us_per_design(n: int = 200, seed: int = 0, repeats: int = 3) -> float:
-    """Median time per design of the python-control loop over ``repeats`` runs of ``n`` designs. [us]"""
+def reference_us_per_design(n: int = 200, seed: int = 0, repeats: int = 3, clock=time.perf_counter) -> float:
+    """Median time per design of the python-control loop over ``repeats`` runs of ``n`` designs. [us]
+
+    ``clock``: ``time.perf_counter`` (wall, default) or ``time.process_time``
+    (CPU time of this process: on a machine shared with other jobs it counts
+    only the time this process ran, so a ratio of two CPU times taken in the
+    same run is steadier than one of wall times; on an idle machine the two
+    agree for this single-threaded loop).
+    """
     import control
     import numpy as np
 
@@ -31,12 +38,12 @@ def reference_us_per_design(n: int = 200, seed: int = 0, repeats: int = 3) -> fl
     w = rng.uniform(0.0, 3.0, size=(n, 2))
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         for wp, ws in w:
             sys = HalfVehicle(p.scaled(primary=wp, secondary=ws)).statespace(inputs=["z_w1"],
                                                                              outputs=["theta_c_ddot"])
             abs(control.frequency_response(sys, [2 * np.pi * 1.0]).complex).ravel()
-        times.append((time.perf_counter() - t0) / n * 1e6)
+        times.append((clock() - t0) / n * 1e6)
     return float(sorted(times)[len(times) // 2])
 
 

@@ -6,8 +6,9 @@ Usage::
 
 Coherent ERRI-low at 120 km/h, exact residue engine
 (:class:`railride.analysis.batch.ResponseEvaluator`, ``method="residue"``),
-random stage weights U(0.05, 3) on the rigid-body car (the flexible car
-body's bending modes are not in the model yet). Measured:
+random stage weights U(0.05, 3) on the rigid-body car (the growth with the
+flexible car body's bending modes: ``bench_track.py``, rigid, 1 and 3 modes
+side by side). Measured:
 
 1. wall time against the number of designs (serial, and 2 processes with
    the default 1024-design chunks),
@@ -92,7 +93,7 @@ def main(argv=None) -> int:
     for k, t in zip(counts, by_outputs):
         print(f"{k:8d}{t:10.3f}{t / k:12.3f}")
     print(f"  {counts[-1]} outputs cost {by_outputs[-1] / by_outputs[0]:.2f} x one output")
-    print("bending modes of the car body: pending (not in the model yet)")
+    print("bending modes of the car body: benchmarks/bench_track.py (rigid, 1 and 3 modes side by side)")
 
     import matplotlib
 

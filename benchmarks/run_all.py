@@ -1,0 +1,151 @@
+"""Every benchmark figure with its target and PASS / NOT MET, in one run.
+
+Usage (from the repository root)::
+
+    .venv/bin/python benchmarks/run_all.py [--quick] [--skip cli,track,accuracy,workloads,suite]
+
+Runs, each beside the reference per-design python-control loop
+(:mod:`_reference`) where the target is stated for the 310 us machine:
+
+- ``cli``: ``bench_cli.py`` (slowest ``railride [COMMAND] --help``, < 0.3 s);
+- ``track``: ``bench_track.py`` (residue-engine track sweep, serial, one
+  output: rigid >= 20,000 designs/s, one bending mode >= 10,000, three
+  bending modes measured), CPU times interleaved with the reference;
+- ``accuracy``: residue engine against the lagged-covariance method of
+  ``track_response_rms`` (independent: Lyapunov equation and matrix
+  exponentials) on random designs, rigid and one bending mode, largest
+  relative difference <= 1e-9;
+- ``workloads``: ``bench_workloads.py`` (report <= 15 s, ``lqr_active.py``
+  <= 20 s, ``optimize_dampers.py --case track`` <= 10 s; a few minutes);
+- ``suite``: ``python -m pytest -q`` wall time, about 150 s or less on 2
+  cores (several minutes).
+
+``--quick``: fewer designs and repeats (a rough check, not the figure).
+On a shared machine rely on the ratios; the verdicts are meant for an idle
+2-core machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(HERE))
+
+PARTS = ("cli", "track", "accuracy", "workloads", "suite")
+
+
+def _env():
+    return dict(os.environ, PYTHONPATH=str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", ""),
+                MPLBACKEND="Agg")
+
+
+def _cli(rows, quick):
+    out = subprocess.run([sys.executable, str(HERE / "bench_cli.py"), "--repeats", "3" if quick else "7"],
+                         env=_env(), capture_output=True, text=True).stdout
+    m = re.search(r"slowest: ([0-9.]+) s \(([0-9.]+) x python -c pass\): target (met|NOT met)", out)
+    if not m:
+        rows.append(("CLI --help start-up (slowest command)", "< 0.3 s", "failed to run", "NOT MET"))
+        return
+    rows.append(("CLI --help start-up (slowest command)", "< 0.3 s",
+                 f"{float(m[1]):.3f} s ({m[2]} x python -c pass)", "PASS" if m[3] == "met" else "NOT MET"))
+
+
+def _track(rows, quick):
+    from bench_track import measure, verdict
+
+    for _tree, model, info, _ in measure(designs=1024 if quick else 4096, repeats=3 if quick else 5):
+        label = {"rigid": "track sweep, rigid model", "9": "track sweep, 1 bending mode (9 Hz)",
+                 "9+25+45": "track sweep, 3 bending modes (9, 25, 45 Hz)"}[model]
+        target = f">= {info['target']:,.0f} designs/s" if info["target"] else "measured"
+        rows.append((label, target,
+                     f"{info['at_310']:,.0f} designs/s at 310 us ({info['rate']:,.0f} here, "
+                     f"{info['ratio']:.3f} reference designs per design, reference {info['ref_us']:.0f} us)",
+                     verdict(info).replace("measured", "-")))
+
+
+def _accuracy(rows, quick):
+    import numpy as np
+
+    from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
+    from railride.analysis.batch import ResponseEvaluator, TrackCase
+    from railride.analysis.random_response import track_response_rms
+    from railride.vehicle.car_body import CarBody
+    from railride.vehicle.model import HalfVehicle
+    from railride.vehicle.parameters import VehicleParameters
+
+    n = 8 if quick else 30
+    worst = 0.0
+    for body in (None, CarBody(bending_frequencies=(9.0,))):
+        am = AffineHalfVehicle(VehicleParameters().replace(car_body=body)) if body else AffineHalfVehicle()
+        signals = [("theta_c_ddot", None), ("z_front_ddot", "sperling-vertical")]
+        ev = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), am, method="residue")
+        rng = np.random.default_rng(7)
+        w = rng.uniform(0.0, 3.0, size=(n, 2))
+        w[0] = 0.0                                       # zero weights: the rigid-body modes
+        theta = stage_coefficients(am.base, w[:, 0], w[:, 1])
+        got = ev.rms(theta)
+        for k, t in enumerate(theta):
+            model = HalfVehicle(am.parameters(t))
+            for j, (out, wt) in enumerate(signals):
+                ref = track_response_rms(model, out, "erri-low", 120.0, weighting=wt, method="covariance")
+                worst = max(worst, abs(got[j, k] / ref - 1))
+    rows.append(("residue engine vs covariance method", "<= 1e-9 relative",
+                 f"{worst:.1e} ({n} designs x 2 signals, rigid and 1 bending mode)",
+                 "PASS" if worst <= 1e-9 else "NOT MET"))
+
+
+def _workloads(rows, quick):
+    out = subprocess.run([sys.executable, str(HERE / "bench_workloads.py")], env=_env(),
+                         capture_output=True, text=True).stdout
+    targets = {"report": "railride report (default)", "lqr": "analyses/lqr_active.py",
+               "optimize": "analyses/optimize_dampers.py --case track"}
+    for line in out.splitlines():
+        name = line.split()[0] if line.split() else ""
+        if name in targets:
+            m = re.match(r"\S+\s+([0-9.]+)\s+([0-9]+)\s+([0-9]+)\s+([0-9.]+)s\s+([0-9]+)s\s+(.*?)  \(", line)
+            if not m:
+                rows.append((targets[name], "-", line.strip(), "NOT MET"))
+                continue
+            v = {"met": "PASS", "NOT met": "NOT MET"}.get(m[6], "no verdict (load changed)")
+            rows.append((targets[name], f"<= {m[5]} s", f"{m[4]} s at 310 us ({m[1]} s here, reference {m[2]} us)", v))
+
+
+def _suite(rows, quick):
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], cwd=ROOT,
+                          env=_env(), capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    tail = [ln for ln in proc.stdout.splitlines() if " passed" in ln or " failed" in ln]
+    rows.append(("test suite (python -m pytest -q)", "about 150 s or less",
+                 f"{wall:.0f} s wall ({tail[-1].strip('= ') if tail else 'exit ' + str(proc.returncode)})",
+                 ("PASS" if wall <= 150 else "NOT MET") if proc.returncode == 0 else "NOT MET (failures)"))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer designs and repeats (rough)")
+    ap.add_argument("--skip", default="", help=f"comma list of parts to skip: {', '.join(PARTS)}")
+    args = ap.parse_args(argv)
+    skip = {s.strip() for s in args.skip.split(",") if s.strip()}
+    rows = []
+    for part in PARTS:
+        if part not in skip:
+            print(f"running {part} ...", flush=True)
+            globals()[f"_{part}"](rows, args.quick)
+    w = [max(len(r[i]) for r in rows) for i in range(2)] if rows else [0, 0]
+    print()
+    for fig, target, measured, verdict in rows:
+        print(f"{fig:<{w[0]}}  {target:<{w[1]}}  {verdict:<8}  {measured}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
