@@ -517,3 +517,45 @@ def test_residue_engine_with_bending_modes_agrees_with_covariance():
             for j, (out, wt) in enumerate(signals):
                 assert got[j, k] == pytest.approx(_covariance(0, 0, out, wt, 120.0, theta=t, am=am),
                                                   rel=RESIDUE_RTOL)
+
+
+def test_residue_sum_over_half_the_poles_equals_the_full_sum():
+    # The engine's conjugate-symmetry shortcut (outer sum over Im >= 0, twice the real part)
+    # against the plain double sum over all poles, on random conjugate-closed pole sets with
+    # real poles and a varying count of them per design, four delayed wheels (two lags
+    # coincide, as on a vehicle with two equal bogies). Both are the same formula in exact
+    # arithmetic: tolerance 1e-12 relative (roundoff of sums of ~100 terms).
+    from railride.analysis.residue import _residue_terms
+
+    rng = np.random.default_rng(11)
+    n, pairs, reals = 40, 5, 4
+    lam = -rng.uniform(0.5, 20, (n, pairs)) + 1j * rng.uniform(1, 60, (n, pairs))
+    lam_r = -rng.uniform(0.5, 80, (n, reals))
+    lam_r[::3, :2] = (lam[::3, :1] * np.array([1, 1.3])).real        # some designs: more real poles
+    poles = np.concatenate([lam, lam.conj(), lam_r], axis=1)
+    res = rng.normal(size=(n, 4, pairs)) + 1j * rng.normal(size=(n, 4, pairs))
+    residues = np.concatenate([res, res.conj(), rng.normal(size=(n, 4, reals))], axis=2)
+    delays = np.array([0.0, 0.075, 0.525, 0.6])
+    full, bound_full = _residue_terms(poles, residues, delays)
+    half, bound_half = _residue_terms(poles, residues, delays, conjugate=True)
+    np.testing.assert_allclose(half, full, rtol=1e-12, atol=1e-12 * np.abs(bound_full).max())
+    np.testing.assert_allclose(bound_half, bound_full, rtol=1e-12)
+
+
+def test_left_eigenvectors_invert_the_eigenvector_matrix():
+    # V^-1 from the symmetric quadratic problem's left eigenvectors equals numpy's inverse of V
+    # (random symmetric positive K, C; tolerance 1e-10 of |V^-1|: the conditioning of V).
+    from railride.analysis.batch import _left_eigenvectors
+
+    rng = np.random.default_rng(5)
+    X = rng.normal(size=(6, 5, 5))
+    K = X @ np.swapaxes(X, 1, 2) * 50 + 5 * np.eye(5)
+    Y = rng.normal(size=(6, 5, 5))
+    C = Y @ np.swapaxes(Y, 1, 2)
+    A = np.zeros((6, 10, 10))
+    A[:, :5, 5:], A[:, 5:, :5], A[:, 5:, 5:] = np.eye(5), -K, -C
+    lam, V = np.linalg.eig(A)
+    Vi = _left_eigenvectors(A, lam, V)
+    ref = np.linalg.inv(V)
+    assert np.abs(Vi - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert np.abs(Vi @ V - np.eye(10)).max() <= 1e-10
