@@ -38,6 +38,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(ROOT / "src"))          # this checkout's library, not an installed one
 
 PARTS = ("cli", "track", "accuracy", "workloads", "suite")
 
