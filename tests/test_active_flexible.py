@@ -117,7 +117,7 @@ def _hand_force_vectors(model, layout):
             t.update({f"bending_{n}": -p.h_2c * _beam(n, sign * p.l_c, L, 1) for n in (1, 2)})
             cols.append(vec(t))
     else:
-        for w, bogie in ((1, 1), (2, 1), (3, 2), (4, 2)):
+        for _w, bogie in ((1, 1), (2, 1), (3, 2), (4, 2)):
             # d = x_w - x_b + h_1b theta_b: no bending term (the axle box is on the bogie)
             cols.append(vec({f"x_b{bogie}": 1.0, f"theta_b{bogie}": -p.h_1b}))
     return np.column_stack(cols)
