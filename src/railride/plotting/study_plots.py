@@ -66,6 +66,30 @@ def _legend(ax, **kw):
         ax.legend(fontsize=7, framealpha=0.85, **kw)
 
 
+def _styled(results: dict, styles: dict):
+    """``(name, result, style)`` for each design of ``results``, in order."""
+    return ((name, r, styles[name]) for name, r in results.items())
+
+
+def _axes(ax, figsize):
+    """The given axes, or the axes of a new figure of ``figsize`` [in]."""
+    return ax if ax is not None else _plt().subplots(figsize=figsize)[1]
+
+
+def _unit_of(result, default=""):
+    """The unit of a result without its qualifier (``"m/s^2 (weighted)"`` -> ``"m/s^2"``)."""
+    return result.unit.split(" ")[0] if result.unit else default
+
+
+def _finish(ax, xlabel, ylabel, title, legend_loc, which="major"):
+    """Axis labels, the wrapped title, the grid and the legend every design figure has."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    _title(ax, title)
+    ax.grid(True, which=which, alpha=0.3)
+    _legend(ax, loc=legend_loc)
+
+
 def plot_design_psd(psds: dict, styles: dict, ax=None):
     """Weighted output PSDs of several designs, the range limited to what matters.
 
@@ -76,30 +100,26 @@ def plot_design_psd(psds: dict, styles: dict, ax=None):
     styles : dict
         From :func:`design_styles`.
     ax : matplotlib Axes, optional
+        Axes to draw on (default: a new 7 x 3.6 in figure).
 
     Returns
     -------
     list of Line2D
     """
-    ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.6))[1]
+    ax = _axes(ax, (7, 3.6))
     lines, top = [], 0.0
-    for name, p in psds.items():
-        st = styles[name]
+    for name, p, st in _styled(psds, styles):
         (ln,) = ax.loglog(p.frequency_hz, p.psd, color=st["color"], ls=st["linestyle"], lw=1.3,
-                          label=f"{name} (RMS {p.rms:.3g} {p.unit.split(' ')[0]})")
+                          label=f"{name} (RMS {p.rms:.3g} {_unit_of(p)})")
         lines.append(ln)
         top = max(top, float(np.max(p.psd)))
     p0 = next(iter(psds.values()))
     if top > 0:
         ax.set_ylim(top * 10 ** -PSD_DECADES, top * 3)
     ax.set_xlim(p0.frequency_hz[0], p0.frequency_hz[-1])
-    unit = p0.unit.split(" ")[0] if p0.unit else "unit"
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel(f"PSD [({unit})^2/Hz]")
-    _title(ax, f"{signal_label(p0.output, unit=False)}, {weighting_label(p0.weighting)}; "
-                 f"{p0.track} at {p0.speed_kmh:g} km/h")
-    ax.grid(True, which="both", alpha=0.3)
-    _legend(ax, loc="lower left")
+    _finish(ax, "frequency [Hz]", f"PSD [({_unit_of(p0, 'unit')})^2/Hz]",
+            f"{signal_label(p0.output, unit=False)}, {weighting_label(p0.weighting)}; "
+            f"{p0.track} at {p0.speed_kmh:g} km/h", "lower left", which="both")
     return lines
 
 
@@ -116,15 +136,15 @@ def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=
     styles : dict
         From :func:`design_styles`.
     ax : matplotlib Axes, optional
+        Axes to draw on (default: a new 7 x 3.6 in figure).
 
     Returns
     -------
     list of Line2D
     """
-    ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.6))[1]
+    ax = _axes(ax, (7, 3.6))
     lines = []
-    for name, r in responses.items():
-        st = styles[name]
+    for name, r, st in _styled(responses, styles):
         (ln,) = ax.loglog(r.frequency_hz, r.magnitude, color=st["color"], ls=st["linestyle"], lw=1.3, label=name)
         lines.append(ln)
         for pk in peaks.get(name, [])[:3]:
@@ -132,13 +152,10 @@ def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=
                     ls="none")
     r0 = next(iter(responses.values()))
     ax.set_xlim(r0.frequency_hz[0], r0.frequency_hz[-1])
-    unit = r0.unit.split(" ")[0] if r0.unit else "unit"
     src = "coherent track input" if r0.input == "track" else f"wheel input {r0.input}"
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel(f"|H| [{unit} per m]")
-    _title(ax, f"{signal_label(r0.output, unit=False)} per m of {src} (markers: resonance peaks)")
-    ax.grid(True, which="both", alpha=0.3)
-    _legend(ax, loc="lower left")
+    _finish(ax, "frequency [Hz]", f"|H| [{_unit_of(r0, 'unit')} per m]",
+            f"{signal_label(r0.output, unit=False)} per m of {src} (markers: resonance peaks)", "lower left",
+            which="both")
     return lines
 
 
@@ -154,28 +171,24 @@ def plot_design_speed(sweeps: dict, styles: dict, index_key: str | None, ax=None
     index_key : {"sperling_wz", "paper_pitch_index"} or None
         Plot Eq. (1) under this name, or the RMS when None.
     ax : matplotlib Axes, optional
+        Axes to draw on (default: a new 7 x 3.4 in figure).
 
     Returns
     -------
     list of Line2D
     """
-    ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.4))[1]
+    ax = _axes(ax, (7, 3.4))
     lines = []
-    for name, s in sweeps.items():
-        st = styles[name]
+    for name, s, st in _styled(sweeps, styles):
         y = s.ride_index if index_key else s.rms
         (ln,) = ax.plot(s.speed_kmh, y, color=st["color"], ls=st["linestyle"], marker=st["marker"], ms=3.5,
                         lw=1.2, label=name)
         lines.append(ln)
     s0 = next(iter(sweeps.values()))
-    unit = s0.unit.split(" ")[0] if s0.unit else ""
     ylabel = {"sperling_wz": "Sperling W_z [-]", "paper_pitch_index": "paper pitch index (Eq. 1) [-]",
-              None: f"RMS [{unit}]"}[index_key]
-    ax.set_xlabel("speed [km/h]")
-    ax.set_ylabel(ylabel)
-    _title(ax, f"{signal_label(s0.output, unit=False)}, {weighting_label(s0.weighting)}, on {s0.track}")
-    ax.grid(True, alpha=0.3)
-    _legend(ax, loc="upper left")
+              None: f"RMS [{_unit_of(s0)}]"}[index_key]
+    _finish(ax, "speed [km/h]", ylabel,
+            f"{signal_label(s0.output, unit=False)}, {weighting_label(s0.weighting)}, on {s0.track}", "upper left")
     return lines
 
 
@@ -200,6 +213,7 @@ def plot_weight_map(primary, secondary, values, optimum: dict | None, significan
     label : str
         Name of the measure (colour bar).
     ax : matplotlib Axes, optional
+        Axes to draw on (default: a new 5 x 4 in figure).
 
     Returns
     -------
@@ -207,7 +221,7 @@ def plot_weight_map(primary, secondary, values, optimum: dict | None, significan
         ``{"contour", "span_pct", "levels"}``; ``span_pct`` is
         ``100 (max / min - 1)`` over the map.
     """
-    ax = ax if ax is not None else _plt().subplots(figsize=(5, 4))[1]
+    ax = _axes(ax, (5, 4))
     v = np.asarray(values, dtype=float)
     ok = np.isfinite(v)
     lo, hi = float(np.min(v[ok])), float(np.max(v[ok]))
@@ -251,25 +265,22 @@ def plot_floor_profile(results: dict, styles: dict, ax=None):
     styles : dict
         From :func:`design_styles`.
     ax : matplotlib Axes, optional
+        Axes to draw on (default: a new 7 x 3.4 in figure).
 
     Returns
     -------
     list of Line2D
     """
-    ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.4))[1]
+    ax = _axes(ax, (7, 3.4))
     lines = []
-    for name, r in results.items():
-        st = styles[name]
+    for name, r, st in _styled(results, styles):
         bend = ", ".join(f"{f:g}" for f in r.bending_frequencies_hz)
         (a,) = ax.plot(r.xi_m, r.rms_flexible, color=st["color"], ls="-", marker=st["marker"], ms=3,
                        label=f"{name}, flexible ({bend} Hz)")
         (b,) = ax.plot(r.xi_m, r.rms_rigid, color=st["color"], ls=":", lw=1.2, label=f"{name}, rigid body")
         lines += [a, b]
     r0 = next(iter(results.values()))
-    ax.set_xlabel("position xi from the body centre, towards bogie 1 [m]")
-    ax.set_ylabel("RMS [m/s^2]")
-    _title(ax, f"floor vertical acceleration along the car, {weighting_label(r0.weighting)}; "
-               f"{r0.track} at {r0.speed_kmh:g} km/h")
-    ax.grid(True, alpha=0.3)
-    _legend(ax, loc="upper center")
+    _finish(ax, "position xi from the body centre, towards bogie 1 [m]", "RMS [m/s^2]",
+            f"floor vertical acceleration along the car, {weighting_label(r0.weighting)}; "
+            f"{r0.track} at {r0.speed_kmh:g} km/h", "upper center")
     return lines
