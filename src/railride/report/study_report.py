@@ -256,14 +256,56 @@ def _section_flexibility(ctx, res):
     return out
 
 
+def _index_or_rms(rms, indices, digits=4):
+    """``"RMS (W_z 2.345)"``: the RMS and the Eq. (1) index that applies, by its name."""
+    from ..comfort.naming import index_label
+
+    ix = [f"{index_label(k).split(' (')[0]} {v:.3f}" for k, v in indices.items()
+          if k in ("sperling_wz", "paper_pitch_index")]
+    return f"{rms:.{digits}g}" + (f" ({ix[0]})" if ix else "")
+
+
+def _effect_notes(o, e, sig):
+    """Plain-text findings on the centre floor and the pitch, from :class:`OptimizationEffect` fields."""
+    d = e.designs
+    w = weighting_label(e.centre_weighting)
+    unit = e.centre_unit
+    out = []
+    c, p = e.centre_change_pct, e.pitch_change_pct
+    pair = (f"{d['optimum']['centre_rms']:.4g} against {d['as_given']['centre_rms']:.4g} {unit} for the vehicle as "
+            f"given ({c:+.1f} %)")
+    if e.optimum_worsens_centre:
+        out.append(f"The optimum of the {o.objective['name']} objective makes the centre floor worse: its "
+                   f"{w} RMS is {pair}, while the body pitch changes by {p:+.1f} %. The longitudinal weights that "
+                   "suit the objective do not suit the middle of the car.")
+    elif c <= -sig:
+        out.append(f"The optimum also improves the centre floor: {w} RMS {pair}; body pitch {p:+.1f} %.")
+    else:
+        out.append(f"The optimum leaves the centre floor unchanged within the {sig:g} % significance threshold: "
+                   f"{w} RMS {pair}; body pitch {p:+.1f} %.")
+    lc = e.longitudinal_centre_change_pct
+    both = (f"{d['as_given']['centre_rms']:.4g} {unit} as given against {d['no_longitudinal']['centre_rms']:.4g} "
+            f"{unit} without them ({lc:+.1f} %)")
+    if e.longitudinal_worsens_centre:
+        out.append(f"The longitudinal elements of the vehicle as given make the centre floor worse than none at "
+                   f"all: {w} RMS {both}.")
+    elif lc <= -sig:
+        out.append(f"The longitudinal elements of the vehicle as given improve the centre floor: {w} RMS {both}.")
+    else:
+        out.append(f"The longitudinal elements change the centre floor by less than {sig:g} %: {w} RMS {both}.")
+    return out
+
+
 def _section_optimization(ctx, res):
     from ..plotting.study_plots import plot_weight_map
 
     import matplotlib.pyplot as plt
 
     o = res.optimization
+    e = res.optimization_effect
     s = res.study
     spec = s.optimization
+    body = s.vehicle.car_body
     out = [_heading(ctx, "Damper optimization"),
            _p(ctx, f"Objective '{_esc(o.objective['name'])}' on {spec.track} at {spec.speed_kmh:g} km/h, "
                    f"variables: {spec.variables} weights; bounds "
@@ -271,14 +313,33 @@ def _section_optimization(ctx, res):
                    + (f"; constraints: {', '.join(f'{k} <= {v:g}' for k, v in spec.constraints.items())}"
                       if spec.constraints else "") + ". Differential evolution, polished by SLSQP, checked "
                    "against a brute-force grid.")]
+    if e is not None:
+        where = (f"with the car body's bending mode(s) at {', '.join(f'{f:g}' for f in body.bending_frequencies)} Hz "
+                 "the centre floor moves with the bending line, which the pitch does not see"
+                 if body is not None else
+                 "on a rigid car body the centre floor moves with the body bounce z_c alone")
+        out.append(_p(ctx, "Beside the objective, the table gives what the same weights do to the body pitch "
+                           f"(unweighted, paper pitch index) and to the floor at the car-body centre "
+                           f"({_esc(weighting_label(e.centre_weighting))}): {where}."))
     opt = ", ".join(f"{k} {v:.3f}" for k, v in o.optimum.items())
-    ref = o.baseline["table2"]
+    ref = o.baseline["as_given"]
     gain = 100.0 * (o.objective["value"] / ref["objective"] - 1.0)
-    rows = [["design", "weights", f"objective RMS [{o.objective['unit']}]"],
-            ["optimum", opt, f"{o.objective['value']:.4g}"],
+    head = ["design", "weights", f"objective RMS [{o.objective['unit']}]"]
+    rows = [["optimum", opt, f"{o.objective['value']:.4g}"],
             ["the vehicle as given", "all 1", f"{ref['objective']:.4g}"],
             ["no longitudinal elements", "all 0", f"{o.baseline['no_longitudinal']['objective']:.4g}"]]
-    out.append(_table(rows, left_columns=2))
+    if e is not None:
+        head += [f"body pitch RMS [{'rad/s^2'}]", f"centre floor RMS [{e.centre_unit}]"]
+        for r, k in zip(rows, ("optimum", "as_given", "no_longitudinal")):
+            d = e.designs[k]
+            r += [_index_or_rms(d["pitch_rms"], d["pitch_indices"]),
+                  _index_or_rms(d["centre_rms"], d["centre_indices"])]
+    out.append(_table([head] + rows, left_columns=2, font_size=7))
+    if e is not None:
+        out.append(_p(ctx, f"Centre floor: {_esc(signal_label(e.centre_output, unit=False))}, "
+                           f"{_esc(weighting_label(e.centre_weighting))}, on {e.track} at {e.speed_kmh:g} km/h; "
+                           "brackets: the Eq. (1) index that applies (Sperling W_z for the Sperling-weighted "
+                           "floor, the paper pitch index for the unweighted pitch).", "small"))
     warn = []
     if o.at_bound:
         warn.append(f"The optimum lies on the bound of {', '.join(o.at_bound)}: a wider range might do better, "
@@ -293,16 +354,31 @@ def _section_optimization(ctx, res):
         if lo == 0 and o.optimum.get(k, 1) < 1e-6 and k in ("primary", "k_1x"):
             warn.append(f"The optimum has no primary longitudinal stiffness ({k} = 0): without it the wheelsets "
                         "have no longitudinal guidance. Set a lower bound on the primary weight.")
+    if e is not None:
+        warn += _effect_notes(o, e, s.significance_pct)
     out += [_p(ctx, "<b>Note.</b> " + _esc(w)) for w in warn]
     g = o.grid
     if g is not None and spec.variables == "stage":
         vals = g.evaluation.values[o.objective["name"]].reshape(len(g.axes[0]), len(g.axes[1]))
-        fig, ax = plt.subplots(figsize=(5.6, 4.2))
+        maps = e is not None and e.centre_map is not None
+        fig, axes = plt.subplots(1, 2 if maps else 1, figsize=(10.4 if maps else 5.6, 4.2))
+        axes = np.atleast_1d(axes)
         plot_weight_map(g.axes[0], g.axes[1], vals, o.optimum, s.significance_pct,
-                        f"objective RMS [{o.objective['unit']}]", ax=ax)
+                        f"objective RMS [{o.objective['unit']}]", ax=axes[0])
+        if maps:
+            plot_weight_map(e.primary, e.secondary, e.centre_map, o.optimum, s.significance_pct,
+                            f"centre floor RMS, {weighting_label(e.centre_weighting)} [{e.centre_unit}]", ax=axes[1])
+            axes[0].set_title(f"objective {o.objective['name']}\n{axes[0].get_title()}", fontsize=7.5)
+            axes[1].set_title(f"centre floor\n{axes[1].get_title()}", fontsize=7.5)
         fig.tight_layout()
-        out.append(_figure(ctx, fig, "Objective over the stage weights (brute-force grid); star: optimum.",
-                           width_cm=11.0))
+        cap = "Objective over the stage weights (brute-force grid); star: optimum."
+        if maps:
+            cap = ("Left: the objective over the stage weights (brute-force grid). Right: the centre-floor RMS over "
+                   "the same grid. Star: the objective's optimum, on both maps.")
+        out.append(_figure(ctx, fig, cap, width_cm=16.0 if maps else 11.0))
+    elif e is not None:
+        out.append(_p(ctx, "No map of the centre floor: the optimization varies the four coefficient weights "
+                           "(a map needs the two stage weights).", "small"))
     return out
 
 
@@ -352,6 +428,13 @@ def _conclusions(ctx, res):
         pts.append(f"Optimum longitudinal weights: {', '.join(f'{k} {v:.3f}' for k, v in o.optimum.items())} "
                    f"({o.objective['name']} RMS {o.objective['value']:.4g} {o.objective['unit']}"
                    + (f"; on the bound of {', '.join(o.at_bound)}" if o.at_bound else "") + ").")
+        e = res.optimization_effect
+        if e is not None:
+            pts.append(f"At the optimum the centre floor ({weighting_label(e.centre_weighting)}) has RMS "
+                       f"{e.designs['optimum']['centre_rms']:.4g} {e.centre_unit}, "
+                       f"{e.centre_change_pct:+.1f} % against the vehicle as given"
+                       + (" (worse)" if e.optimum_worsens_centre else "")
+                       + f"; body pitch {e.pitch_change_pct:+.1f} %.")
     return [_heading(ctx, "Conclusions"),
             ListFlowable([ListItem(_p(ctx, _esc(t))) for t in pts], bulletType="bullet")]
 

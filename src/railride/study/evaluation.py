@@ -19,8 +19,8 @@ import numpy as np
 from .._errors import ControllerError
 from .spec import Study
 
-__all__ = ["ComfortValue", "DesignComparison", "ActiveResult", "FlexibilityResult", "StudyResult", "evaluate_study",
-           "SPEED_POINTS", "STUDY_PARTS"]
+__all__ = ["ComfortValue", "DesignComparison", "ActiveResult", "FlexibilityResult", "OptimizationEffect",
+           "StudyResult", "evaluate_study", "SPEED_POINTS", "STUDY_PARTS"]
 
 #: Number of speeds of the ride-over-speed curves.
 SPEED_POINTS = 14
@@ -191,6 +191,159 @@ class FlexibilityResult:
                 "bending_frequencies_hz": list(self.bending_frequencies_hz)}
 
 
+#: The designs an :class:`OptimizationEffect` compares, in order.
+EFFECT_DESIGNS = ("optimum", "as_given", "no_longitudinal")
+
+
+@dataclass(frozen=True)
+class OptimizationEffect:
+    """What the optimized damper weights do to the centre floor and to the body pitch.
+
+    The optimization minimizes one objective; this records, for the same
+    vehicle, track and speed, the comfort of the car-body centre floor
+    (``z_centre_ddot``: the floor above the body centre, which a bending
+    mode moves and the rigid-body pitch does not) and the body pitch
+    acceleration at the optimum, the vehicle as given (all weights 1) and
+    without longitudinal elements (all weights 0), and the centre floor over
+    the optimization's grid of stage weights. Computed with the batch
+    engine (:class:`railride.analysis.batch.ResponseEvaluator`, the map by
+    :func:`railride.design.sweeps.sweep`).
+
+    Attributes
+    ----------
+    track : str
+    speed_kmh : float
+        [km/h]
+    centre_output : str
+        ``"z_centre_ddot"``.
+    centre_weighting : str or None
+        Weighting of the centre-floor acceleration: the case's Sperling
+        weighting where it has one, else its first weighting.
+    centre_unit : str
+        Unit of the unweighted centre-floor acceleration. [m/s^2]
+    designs : dict
+        ``"optimum"``, ``"as_given"``, ``"no_longitudinal"`` ->
+        ``{"weights", "centre_rms" [m/s^2], "centre_indices",
+        "pitch_rms" [rad/s^2], "pitch_indices"}``; the indices are
+        :func:`railride.comfort.naming.comfort_indices` (Sperling W_z for a
+        Sperling-weighted centre floor, the paper pitch index for the
+        unweighted pitch).
+    primary, secondary : numpy.ndarray or None
+        The grid's stage weights (None for coefficient variables: no map). [-]
+    centre_map : numpy.ndarray or None
+        Centre-floor RMS over the grid, indexed ``[primary, secondary]``. [m/s^2]
+    significance_pct : float
+        Changes below this are not findings. [%]
+    """
+
+    track: str
+    speed_kmh: float
+    centre_output: str
+    centre_weighting: str | None
+    centre_unit: str
+    designs: dict
+    primary: np.ndarray | None
+    secondary: np.ndarray | None
+    centre_map: np.ndarray | None
+    significance_pct: float
+
+    def _change(self, quantity, design, reference):
+        a, b = self.designs[design][quantity], self.designs[reference][quantity]
+        return 100.0 * (a / b - 1.0) if b > 0 else float("nan")
+
+    @property
+    def centre_change_pct(self) -> float:
+        """Centre-floor RMS of the optimum against the vehicle as given. [%]"""
+        return self._change("centre_rms", "optimum", "as_given")
+
+    @property
+    def pitch_change_pct(self) -> float:
+        """Body pitch acceleration RMS of the optimum against the vehicle as given. [%]"""
+        return self._change("pitch_rms", "optimum", "as_given")
+
+    @property
+    def longitudinal_centre_change_pct(self) -> float:
+        """Centre-floor RMS of the vehicle as given against no longitudinal elements. [%]"""
+        return self._change("centre_rms", "as_given", "no_longitudinal")
+
+    @property
+    def optimum_worsens_centre(self) -> bool:
+        """The optimum raises the centre-floor RMS by at least the significance threshold."""
+        return bool(self.centre_change_pct >= self.significance_pct)
+
+    @property
+    def longitudinal_worsens_centre(self) -> bool:
+        """The longitudinal elements as given raise the centre-floor RMS by at least the threshold."""
+        return bool(self.longitudinal_centre_change_pct >= self.significance_pct)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict."""
+        return {"track": self.track, "speed_kmh": self.speed_kmh, "centre_output": self.centre_output,
+                "centre_weighting": self.centre_weighting, "centre_unit": self.centre_unit,
+                "designs": {k: {**v, "weights": dict(v["weights"])} for k, v in self.designs.items()},
+                "centre_change_pct": self.centre_change_pct, "pitch_change_pct": self.pitch_change_pct,
+                "longitudinal_centre_change_pct": self.longitudinal_centre_change_pct,
+                "optimum_worsens_centre": self.optimum_worsens_centre,
+                "longitudinal_worsens_centre": self.longitudinal_worsens_centre,
+                "significance_pct": self.significance_pct,
+                "primary": None if self.primary is None else self.primary.tolist(),
+                "secondary": None if self.secondary is None else self.secondary.tolist(),
+                "centre_map": None if self.centre_map is None else self.centre_map.tolist()}
+
+    def __str__(self):
+        d = self.designs
+        return (f"centre floor ({self.centre_weighting or 'unweighted'}) on {self.track} at {self.speed_kmh:g} km/h: "
+                f"RMS {d['optimum']['centre_rms']:.4g} {self.centre_unit} at the optimum, "
+                f"{d['as_given']['centre_rms']:.4g} as given ({self.centre_change_pct:+.1f} %), "
+                f"{d['no_longitudinal']['centre_rms']:.4g} without longitudinal elements; body pitch "
+                f"{self.pitch_change_pct:+.1f} %")
+
+
+def _centre_weighting(case) -> str | None:
+    ws = [w for w in case.weightings if w.startswith("sperling")] or list(case.weightings[:1]) or ["sperling-vertical"]
+    return None if ws[0] == "none" else ws[0]
+
+
+def _optimization_effect(study, opt, executor=None) -> OptimizationEffect:
+    """The centre floor and the body pitch at the optimum, the baselines and over the grid."""
+    from ..analysis.affine import AffineHalfVehicle, coefficient_weights, stage_coefficients
+    from ..analysis.batch import ResponseEvaluator, TrackCase
+    from ..comfort.naming import comfort_indices
+    from ..design.sweeps import sweep
+    from ..vehicle.model import HalfVehicle
+
+    spec = study.optimization
+    w = _centre_weighting(study.case)
+    centre, pitch = "z_centre_ddot", "theta_c_ddot"
+    model = AffineHalfVehicle(study.vehicle, study.formulation)
+    ev = ResponseEvaluator([(centre, w), (pitch, None)], TrackCase(spec.track, spec.speed_kmh), model)
+    base = opt.baseline
+    weights = {"optimum": dict(opt.optimum), "as_given": dict(base["as_given"]["weights"]),
+               "no_longitudinal": dict(base["no_longitudinal"]["weights"])}
+    rows = [weights[k] for k in EFFECT_DESIGNS]
+    if opt.variables == "stage":
+        theta = stage_coefficients(model.base, [r["primary"] for r in rows], [r["secondary"] for r in rows])
+    else:
+        from ..analysis.affine import COEFFICIENTS
+
+        theta = coefficient_weights(model.base, [[r[c] for c in COEFFICIENTS] for r in rows])
+    rms = ev.rms(theta)
+    vehicle = HalfVehicle(study.vehicle, study.formulation)
+    cu, pu = vehicle.output_unit(centre), vehicle.output_unit(pitch)
+    designs = {k: {"weights": weights[k], "centre_rms": float(rms[0, i]),
+                   "centre_indices": comfort_indices(float(rms[0, i]), centre, w, cu),
+                   "pitch_rms": float(rms[1, i]), "pitch_indices": comfort_indices(float(rms[1, i]), pitch, None, pu)}
+               for i, k in enumerate(EFFECT_DESIGNS)}
+    P = S = M = None
+    g = opt.grid
+    if g is not None and opt.variables == "stage":
+        sw = sweep(g.axes[0], g.axes[1], case="track", output=centre, weighting=w, track=spec.track,
+                   speed_kmh=spec.speed_kmh, params=study.vehicle, formulation=study.formulation, executor=executor)
+        P, S, M = sw.primary, sw.secondary, sw.rms
+    return OptimizationEffect(spec.track, float(spec.speed_kmh), centre, w, cu, designs, P, S, M,
+                              float(study.significance_pct))
+
+
 def _flexibility(study, params, models, speeds, parts) -> dict:
     from ..analysis.random_response import speed_sweep, track_response_rms
     from ..vehicle.model import HalfVehicle
@@ -244,6 +397,9 @@ class StudyResult:
         floor over speed, rigid against flexible). Empty for a rigid body.
     optimization : OptimizationResult or None
     active : list of ActiveResult
+    optimization_effect : OptimizationEffect or None
+        With an optimization: what its weights do to the centre floor and
+        the body pitch, beside the objective.
     """
 
     study: Study
@@ -257,6 +413,7 @@ class StudyResult:
     flexibility: dict = field(default_factory=dict)
     optimization: object = None
     active: list = field(default_factory=list)
+    optimization_effect: object = None
 
     def value(self, design: str, output: str, weighting: str | None, track: str | None = None,
               speed_kmh: float | None = None) -> ComfortValue:
@@ -291,6 +448,7 @@ class StudyResult:
                 "comparisons": [c.to_dict() for c in self.comparisons],
                 "flexibility": {k: v.to_dict() for k, v in self.flexibility.items()},
                 "optimization": None if opt is None else opt.to_dict(),
+                "optimization_effect": None if self.optimization_effect is None else self.optimization_effect.to_dict(),
                 "active": [a.to_dict() for a in self.active]}
 
     def __str__(self):
@@ -433,7 +591,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     peaks = {o: {name: resonance_peaks(r.frequency_hz, r.magnitude) for name, r in by.items()}
              for o, by in trans.items()}
     flex = _flexibility(study, params, models, speeds, parts) if "flexibility" in parts else {}
-    opt = None
+    opt = effect = None
     if study.optimization is not None and "optimization" in parts:
         from ..design.optimization import optimize_dampers
 
@@ -442,9 +600,10 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
                                speeds_kmh=o.speed_kmh, objective=o.objective, variables=o.variables,
                                bounds=[list(b) for b in o.bounds], constraints=o.constraints or None,
                                grid_points=21, executor=executor)
+        effect = _optimization_effect(study, opt, executor)
         if progress:
             progress("optimization", "")
     active = _active(study, params[study.designs[0].name], progress) \
         if study.active is not None and "active" in parts else []
     return StudyResult(study, modes, comfort, _comparisons(study, comfort), sweeps, psds, trans, peaks, flex, opt,
-                       active)
+                       active, effect)
