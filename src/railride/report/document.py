@@ -629,22 +629,55 @@ def _version(dist: str) -> str:
         return "not installed"
 
 
-def _title_page(ctx, sections):
+def _provenance(ctx, designs: str, case: str, formulation: str, sections) -> list:
+    """The provenance block of a title page (the paper report and the study report alike).
+
+    Parameters
+    ----------
+    ctx : ReportContext
+        Its ``vehicle_name`` says where the vehicle came from.
+    designs : str
+        The designs compared and their longitudinal weights (reportlab markup).
+    case : str
+        Tracks, speeds, floor points and frequency weightings (reportlab markup).
+    formulation : str
+        The model formulation(s) the numbers come from.
+    sections : sequence of str
+        The sections included.
+
+    Returns
+    -------
+    list of Flowable
+    """
     # versions from the package metadata: importing cvxpy (~1.5 s) only to print its
     # version would cost more than most sections
     from .._version import __version__
+
+    return [_p(ctx, f"Vehicle: <b>{_esc(ctx.vehicle_name)}</b>"),
+            _p(ctx, f"Designs: {designs}"),
+            _p(ctx, f"Case: {case}"),
+            _p(ctx, f"Generated {_dt.datetime.now(_dt.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')} by railride "
+                    f"{__version__} (formulation {formulation}); sections: {', '.join(sections)}"),
+            _p(ctx, f"Versions: railride {__version__}, Python {platform.python_version()}, "
+                    + ", ".join(f"{d} {_version(d)}" for d in ("control", "numpy", "scipy", "matplotlib", "cvxpy",
+                                                                  "reportlab")), "small")]
+
+
+def _title_page(ctx, sections):
     from reportlab.platypus import PageBreak, Spacer
 
     p = ctx.params
+    designs = (", ".join(f"<b>{_esc(n)}</b>" for n, _, _ in _DESIGNS)
+               + " (primary, secondary longitudinal weights on k_1x, c_1x and k_2x, c_2x); the optimization "
+                 "section searches the weights")
+    case = (f"the paper's sine input, 0.01 m at 1 Hz on wheel z_w1 (reproduction, Bode); {_TRACK} at {_SPEED:g} "
+            "km/h (PSD, optimization, speed, active); floor points z_front_ddot, z_centre_ddot, z_rear_ddot; "
+            "weightings sperling-vertical (floor), We and none (body pitch)")
+    formulation = "lagrange; the printed equations (paper) beside it in the model and reproduction sections"
     out = [Spacer(1, 60), _p(ctx, "railride report", "title"),
-           _p(ctx, "Ride comfort of the 9-DOF half-vehicle with longitudinal dampers"),
-           _p(ctx, f"Vehicle: <b>{_esc(ctx.vehicle_name)}</b>"),
-           _p(ctx, f"Generated {_dt.datetime.now(_dt.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}; sections: "
-                   f"{', '.join(sections)}"),
-           _p(ctx, f"Versions: railride {__version__}, Python {platform.python_version()}, "
-                   + ", ".join(f"{d} {_version(d)}" for d in ("control", "numpy", "scipy", "matplotlib", "cvxpy",
-                                                                 "reportlab")), "small"),
-           Spacer(1, 12)]
+           _p(ctx, "Ride comfort of the 9-DOF half-vehicle with longitudinal dampers")]
+    out += _provenance(ctx, designs, case, formulation, sections)
+    out.append(Spacer(1, 12))
     rows = [["symbol", "quantity", "value", "unit"]]
     for name, (desc, unit, _) in PARAMETER_INFO.items():
         rows.append([name, desc, f"{getattr(p, name):.6g}", unit])

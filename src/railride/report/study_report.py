@@ -8,14 +8,12 @@ only for the paper's own vehicle or when the study asks for it.
 
 from __future__ import annotations
 
-import datetime as _dt
-import platform
 
 import numpy as np
 
 from ..vehicle.parameters import PARAMETER_INFO
 from ..vehicle.signal_labels import signal_label, weighting_label
-from .document import ReportContext, _esc, _f, _figure, _heading, _p, _styles, _table, _write_pdf
+from .document import ReportContext, _esc, _f, _figure, _heading, _p, _provenance, _styles, _table, _write_pdf
 
 __all__ = ["STUDY_SECTIONS", "study_story", "build_study_report"]
 
@@ -440,28 +438,15 @@ def _conclusions(ctx, res):
 
 
 def _title(ctx, res, sections):
-    import control
-    import cvxpy
-    import matplotlib
-    import reportlab
-    import scipy
     from reportlab.platypus import PageBreak, Spacer
-
-    from .._version import __version__
 
     s = res.study
     c = s.case
+    designs = ", ".join(f"<b>{_esc(d.name)}</b> ({_esc(d.describe())})" for d in s.designs)
+    case = (f"{', '.join(c.tracks)} at {', '.join(f'{v:g}' for v in c.speeds_kmh)} km/h; "
+            f"floor points {', '.join(c.points)}; weightings {', '.join(c.weightings)}")
     return [Spacer(1, 50), _p(ctx, _esc(s.title), "title"),
-            _p(ctx, f"Vehicle: <b>{_esc(s.vehicle_source)}</b>"),
-            _p(ctx, "Designs: " + ", ".join(f"<b>{_esc(d.name)}</b>" for d in s.designs)),
-            _p(ctx, f"Case: {', '.join(c.tracks)} at {', '.join(f'{v:g}' for v in c.speeds_kmh)} km/h; "
-                    f"floor points {', '.join(c.points)}; weightings {', '.join(c.weightings)}"),
-            _p(ctx, f"Generated {_dt.datetime.now(_dt.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')} by railride "
-                    f"{__version__} (formulation {s.formulation}); sections: {', '.join(sections)}"),
-            _p(ctx, f"Python {platform.python_version()}, control {control.__version__}, numpy {np.__version__}, "
-                    f"scipy {scipy.__version__}, matplotlib {matplotlib.__version__}, cvxpy {cvxpy.__version__}, "
-                    f"reportlab {reportlab.Version}", "small"),
-            PageBreak()]
+            *_provenance(ctx, designs, case, s.formulation, sections), PageBreak()]
 
 
 _BUILDERS = {"assumptions": _section_assumptions, "vehicle": _section_vehicle, "modes": _section_modes,
