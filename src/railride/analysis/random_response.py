@@ -474,7 +474,7 @@ def _eq1_applies(indices: dict) -> bool:
 
 def ride_metric(system, output, track, speed_kmh, params=None, weighting=None,
                 method: str = "frequency", pade_order: int = 6, **grid) -> RideMetric:
-    """RMS and Eq. (1) ride index of a (weighted) output on a random track.
+    """RMS and comfort indices (Eq. 1 where it applies) of an output on a track.
 
     For ``method="pade"`` the exact (covariance) result is computed too and
     the relative error of the approximation reported in

@@ -20,9 +20,10 @@ EXIT_INFEASIBLE = 1
 def register(sub):
     names = ", ".join(f"{name} [{unit}]" for name, unit in MEASURE_UNITS.items())
     p = sub.add_parser(
-        "optimize", help="optimize the longitudinal damper weights for the ride index",
-        description="Minimize the ride index (Eq. 1) of an objective measure over the longitudinal "
-                    "weights: differential evolution, polished by SLSQP, checked against a brute-force "
+        "optimize", help="optimize the longitudinal damper weights for a comfort objective",
+        description="Minimize an objective measure's RMS over the longitudinal weights (the same optimum "
+                    "as Eq. 1 on it: the paper pitch index for pitch, Sperling W_z for floor-sperling; "
+                    "pitch-We has no Eq. 1 index): differential evolution, polished by SLSQP, checked against a brute-force "
                     "grid. Exit status 1 if no design meets the constraints.",
         epilog=f"measures (objective, --max, --pareto): {names}")
     p.add_argument("--variables", choices=VARIABLES, default="stage",
@@ -45,10 +46,11 @@ def register(sub):
     g.add_argument("--grid", dest="grid_points", type=int, default=None, metavar="N",
                    help="grid-check values per variable (default 41 for stage, 9 for coefficients; 0: none)")
     p.add_argument("--pareto", metavar="MEASURE[,MEASURE]",
-                   help="also give Pareto fronts of the ride index against these measures "
+                   help="also give Pareto fronts of the objective's Eq. (1) value (paper pitch index for pitch, "
+                        "Sperling W_z for floor-sperling) against these measures "
                         "(e.g. bogie-pitch,damper-force), from the grid")
     p.add_argument("--out", metavar="FIG.png",
-                   help="write a figure: the ride-index map (stage) and any Pareto fronts")
+                   help="write a figure: the map of the objective RMS (stage) and any Pareto fronts")
     add_executor_options(p)
     add_vehicle_options(p, weights=False)
     add_json_option(p)

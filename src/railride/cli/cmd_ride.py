@@ -112,10 +112,12 @@ def register(sub):
     from ._common import parse_weighting
 
     p = sub.add_parser(
-        "ride", help="RMS and ride index (Eq. 1) of an output on a random track",
+        "ride", help="RMS and comfort index of an output on a random track",
         description="RMS of a (weighted) output under a stationary random track, the four wheels "
-                    "combined coherently with their delays, and the ride index 4.42*rms^0.3 of "
-                    "Eq. (1). Methods: 'frequency' (integral of the output PSD, any track), "
+                    "combined coherently with their delays, and the comfort index that applies: "
+                    "Sperling W_z (Eq. 1, 4.42*rms^0.3) for a Sperling-weighted floor acceleration, the paper "
+                    "pitch index (Eq. 1 on the unweighted body pitch), the ISO 2631-1 comfort band for a "
+                    "Wb/Wk/Wd-weighted RMS, else the RMS alone. Methods: 'frequency' (integral of the output PSD, any track), "
                     "'covariance' (exact Lyapunov + matrix exponentials, rational tracks: ERRI), "
                     "'pade' (delays by Pade approximants; its error against the exact method is "
                     "reported). --speeds gives a table (and a plot with --out).")

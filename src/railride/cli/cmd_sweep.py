@@ -54,7 +54,8 @@ def executor_from_args(args):
 def register(sub):
     from ._common import parse_weighting
 
-    p = sub.add_parser("sweep", help="map an RMS response and its ride index over primary/secondary weights",
+    p = sub.add_parser("sweep", help="map an RMS response over primary/secondary weights (with Sperling W_z or the paper pitch "
+                            "index where Eq. 1 applies)",
                        description="Evaluate one output (optionally frequency weighted) on a grid of primary "
                                    "and secondary longitudinal weights (the paper's Table 5 factors) with "
                                    "batched linear algebra; print the optimum, write the map.")
@@ -66,7 +67,7 @@ def register(sub):
     p.add_argument("--weighting", default=None, type=parse_weighting,
                    help="frequency weighting of the output, e.g. We ('none': unweighted, default)")
     add_case_options(p)
-    p.add_argument("--out", metavar="MAP.png", help="write the ride-index map (png, pdf or svg)")
+    p.add_argument("--out", metavar="MAP.png", help="write the map of the RMS response (png, pdf or svg)")
     add_executor_options(p)
     add_vehicle_options(p, weights=False)
     add_json_option(p)

@@ -75,7 +75,17 @@ class ParetoFront:
         ax.plot(self.all_value, self.all_ride_index, ".", color="0.7", ms=3, label="designs (grid)")
         ax.plot(self.value, self.ride_index, "o-", color="C3", ms=4, label="Pareto front")
         ax.set_xlabel(f"{self.against} [{self.unit}]")
-        ax.set_ylabel(f"ride index of {self.objective}, Eq. (1) [-]")
+        from .optimization import MEASURES, _index_key
+
+        m = MEASURES.get(self.objective)
+        key = _index_key(m.outputs[0], m.weighting, m.unit) if m is not None else None
+        if key is not None:
+            from ..comfort.naming import index_label
+
+            what = f"{index_label(key).split(' (')[0]} of {self.objective}, Eq. (1)"
+        else:                    # e.g. pitch-We: Eq. (1) on the RMS names no index
+            what = f"Eq. (1) on the RMS of {self.objective} (no comfort index)"
+        ax.set_ylabel(f"{what} [-]")
         ax.legend(fontsize=8)
         return ax
 

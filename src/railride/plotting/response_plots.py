@@ -154,7 +154,7 @@ def plot_psd(psds, ax=None, weighted: bool = True, unweighted: bool = True) -> l
 
 
 def plot_speed_sweep(sweeps, ax=None, quantity: str = "rms") -> list:
-    """RMS (or ride index) against speed for one or several sweeps.
+    """RMS (or Eq. (1) on it) against speed for one or several sweeps.
 
     Parameters
     ----------

@@ -136,6 +136,15 @@ def _f(x, digits=3):
     return f"{x:.{digits}f}"
 
 
+def _index_cell(indices) -> str:
+    """The comfort index of a table cell by its honest name, or ``"-"`` (RMS only)."""
+    from ..comfort.naming import index_label
+
+    parts = [f"{index_label(k).split(' (')[0]} {v:.3f}" if isinstance(v, float) else str(v)
+             for k, v in indices.items()]
+    return "; ".join(parts) or "-"
+
+
 def _heading(ctx, text, level=1):
     from reportlab.platypus import Paragraph
 
@@ -373,19 +382,20 @@ def _section_psd(ctx):
     out = [_heading(ctx, "5. Response to a random track"),
            _p(ctx, f"Vertical track irregularity {_TRACK} (ERRI B176 low level) at {_SPEED:g} km/h; the four wheels "
                    "follow the same profile, delayed by their distance behind wheel 1 over the speed, combined "
-                   "coherently (exact delays). RMS values by frequency integration; ride index = Eq. (1) on the "
-                   "RMS. The floor point above the front bogie is weighted with Sperling's vertical weighting, "
+                   "coherently (exact delays). RMS values by frequency integration; the comfort index that "
+                   "applies: Sperling W_z (Eq. 1) for the Sperling-weighted floor, the paper pitch index (Eq. 1) "
+                   "for the unweighted body pitch, none for the We-weighted pitch (RMS only). The floor point above the front bogie is weighted with Sperling's vertical weighting, "
                    "body pitch once unweighted (the paper's metric) and once with ISO 2631-1 We.")]
     cases = (("theta_c_ddot", None), ("theta_c_ddot", "We"), ("z_front_ddot", "sperling-vertical"),
              ("z_centre_ddot", "sperling-vertical"), ("z_rear_ddot", "sperling-vertical"))
-    rows = [["output", "weighting", "design", "RMS", "unit", "ride index"]]
+    rows = [["output", "weighting", "design", "RMS", "unit", "comfort index"]]
     res = {}
     for label, wp, ws in _DESIGNS:
         m = HalfVehicle(ctx.params.scaled(primary=wp, secondary=ws))
         for o, w in cases:
             r = ride_metric(m, o, _TRACK, _SPEED, weighting=w)
             res[(label, o, w)] = r
-            rows.append([o, w or "-", label, f"{r.rms:.5g}", r.unit, _f(r.ride_index)])
+            rows.append([o, w or "-", label, f"{r.rms:.5g}", r.unit, _index_cell(r.indices)])
     out.append(_table(rows))
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 7.0))
     psds_p, psds_f = [], []
@@ -421,8 +431,8 @@ def _section_optimization(ctx):
     from ..design.sweeps import sweep
 
     out = [_heading(ctx, "6. Damper optimization"),
-           _p(ctx, "Ride index (Eq. 1 on the RMS of the body pitch acceleration, the paper's metric) over the "
-                   "primary and secondary longitudinal weights, for the paper's sine (0.01 m at 1 Hz on z_w1, "
+           _p(ctx, "The RMS body pitch acceleration and the paper pitch index on it (Eq. 1, the paper's metric) "
+                   "over the primary and secondary longitudinal weights, for the paper's sine (0.01 m at 1 Hz on z_w1, "
                    "steady state) and for the coherent track input. The maps are batched evaluations of the "
                    "affine model; the optimum is found by differential evolution polished by SLSQP and checked "
                    "against a brute-force grid.")]
@@ -441,9 +451,9 @@ def _section_optimization(ctx):
             for t in leg.get_texts():
                 t.set_fontsize(6)
     fig.tight_layout()
-    out.append(_figure(ctx, fig, "Ride-index maps (Eq. 1 on RMS body pitch acceleration) over the stage weights, "
-                                 "optimum marked."))
-    rows = [["case", "objective", "optimum", "ride index", "Table 2", "no longitudinal", "grid min", "evaluations"]]
+    out.append(_figure(ctx, fig, "Maps of the RMS body pitch acceleration (the input of the paper pitch index) "
+                                 "over the stage weights, optimum marked."))
+    rows = [["case", "objective", "optimum", "Eq. (1) index", "Table 2", "no longitudinal", "grid min", "evaluations"]]
     results = {}
     for label, kw in (("sine", dict(case="sine")),
                       ("sine", dict(case="sine", objective="floor-sperling")),
@@ -457,6 +467,8 @@ def _section_optimization(ctx):
                      _f(r.baseline["no_longitudinal"]["ride_index"], 4), _f(r.grid_check["ride_index"], 4),
                      r.evaluations])
     out.append(_table(rows, font_size=7))
+    out.append(_p(ctx, "Eq. (1) index: the paper pitch index for the objective pitch, Sperling W_z of the worst "
+                       "floor point for floor-sperling.", "small"))
     r0 = results[("sine", "pitch")]
     b = r0.bounds
     btxt = ", ".join(f"{k} {lo:g} to {hi:g}" for k, (lo, hi) in b.items())
@@ -464,17 +476,17 @@ def _section_optimization(ctx):
                        "helps within this linear model; the physical limits (space, damper force, bogie motion) "
                        "decide, see the Pareto front below.", "small"))
     pf = pareto_front("damper-force", params=ctx.params, case="sine", executor=ctx.executor)
-    rows = [["primary", "secondary", "ride index", f"damper force [{pf.unit}]"]]
+    rows = [["primary", "secondary", "paper pitch index", f"damper force [{pf.unit}]"]]
     tab = pf.table()
     step = max(1, len(tab) // 12)
     for row in tab[::step]:
         rows.append([_f(row["primary"], 3), _f(row["secondary"], 3), _f(row["ride_index"], 4),
                      f"{row['damper-force']:.4g}"])
-    out.append(_heading(ctx, "Pareto front: ride index against longitudinal damper force (sine case)", 2))
+    out.append(_heading(ctx, "Pareto front: paper pitch index against longitudinal damper force (sine case)", 2))
     out.append(_table(rows))
     ctx.findings["optimization_summary"] = (
         f"The best stage weights for the paper's metric under the sine are primary {r0.optimum['primary']:.3f}, "
-        f"secondary {r0.optimum['secondary']:.3f} (ride index {r0.ride_index:.4f}, against "
+        f"secondary {r0.optimum['secondary']:.3f} (paper pitch index {r0.ride_index:.4f}, against "
         f"{r0.baseline['table2']['ride_index']:.4f} at Table 2 and {r0.baseline['no_longitudinal']['ride_index']:.4f} "
         f"without longitudinal elements; brute-force grid {r0.grid_check['ride_index']:.4f}).")
     return out
@@ -498,7 +510,7 @@ def _section_speed(ctx):
     plot_speed_sweep([v[0] for v in res.values()], ax=axes[0], quantity="ride_index")
     plot_speed_sweep([v[1] for v in res.values()], ax=axes[1], quantity="ride_index")
     axes[0].set_title("Sperling W_z, floor above front bogie", fontsize=9)
-    axes[1].set_title("Eq. (1) on body pitch acceleration", fontsize=9)
+    axes[1].set_title("paper pitch index (Eq. 1), body pitch acceleration", fontsize=9)
     for ax in axes:
         ax.legend(fontsize=7)
     fig.tight_layout()
@@ -507,14 +519,14 @@ def _section_speed(ctx):
         rows.append([f"{v:g}"] + [_f(res[k][0].ride_index[i]) for k in res] + [_f(res[k][1].ride_index[i]) for k in res])
     t2 = res[_DESIGNS[1][0]][0]
     ctx.findings["speed_summary"] = (
-        f"With Table 2 dampers the Sperling index of the front floor on {_TRACK} rises from "
+        f"With Table 2 dampers the Sperling W_z of the front floor on {_TRACK} rises from "
         f"{t2.ride_index[0]:.3f} at {speeds[0]:g} km/h to {t2.ride_index[-1]:.3f} at {speeds[-1]:g} km/h; "
         f"{'it stays below 2.5 (more pronounced but not unpleasant)' if t2.ride_index.max() < 2.5 else 'it exceeds 2.5'} "
         f"over this range.")
     return [_heading(ctx, "7. Ride over speed"),
-            _p(ctx, f"Ride indices on {_TRACK} track from {speeds[0]:g} to {speeds[-1]:g} km/h (coherent four-wheel "
+            _p(ctx, f"Sperling W_z of the front floor and the paper pitch index of the body on {_TRACK} track from {speeds[0]:g} to {speeds[-1]:g} km/h (coherent four-wheel "
                     "input, exact delays)."),
-            _figure(ctx, fig, "Ride index against speed, two designs."), _table(rows, font_size=7)]
+            _figure(ctx, fig, "Sperling W_z (left) and the paper pitch index (right) against speed, two designs."), _table(rows, font_size=7)]
 
 
 #: (layout, controllers): a controller is a name, or (label, controller, cost) for the LQR
