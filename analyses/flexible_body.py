@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 import railride as rr
+from railride.cli._common import Progress
 from railride.vehicle.car_body import CarBody
 
 
@@ -36,7 +37,13 @@ def main(argv=None) -> int:
                          (rr.Design("as given"), rr.Design("no longitudinal", {"primary": 0.0, "secondary": 0.0})),
                          rr.Case(tracks=("erri-low",), speeds_kmh=(120.0,),
                                  points=("z_front_ddot", "z_centre_ddot", "z_rear_ddot")))
-        res = rr.evaluate_study(study, parts=("comfort", "flexibility"))
+        # evaluate_study reports each design's comfort values, then the speed stage
+        bar = Progress(len(study.designs) + 1, "flexible_body", enabled=not args.json)
+        try:
+            res = rr.evaluate_study(study, parts=("comfort", "flexibility"),
+                                    progress=lambda stage, detail: bar(1, f"{stage} {detail}".strip()))
+        finally:
+            bar.done()
     except rr.RailrideError as exc:
         print(f"flexible_body: error: {exc}", file=sys.stderr)
         return 2

@@ -1,4 +1,4 @@
-"""Optimize the longitudinal damper weights for the ride index (the paper's Table 5 question).
+"""Optimize the longitudinal damper weights for a comfort objective (the paper's Table 5 question).
 
 Thin script: parses, calls :mod:`railride.design.optimization`, prints and plots.
 
@@ -7,8 +7,12 @@ Thin script: parses, calls :mod:`railride.design.optimization`, prints and plots
 
 It runs both variable sets (stage weights, then the four coefficient weights),
 prints the optimum beside the Table 2 and no-longitudinal baselines and the
-grid check, and writes the ride-index map and the Pareto fronts (ride index
-against bogie pitch and against longitudinal damper force).
+grid check under the honest name of Eq. (1) on the objective (the paper
+pitch index for ``pitch``, Sperling W_z for ``floor-sperling``; for
+``pitch-We`` Eq. (1) names no index), and writes the map of the objective
+RMS and the Pareto fronts (Eq. (1) on the objective against bogie pitch and
+against longitudinal damper force). A progress bar runs on stderr when it
+is a terminal and ``--json`` is not given.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from railride._errors import RailrideError  # noqa: E402
 from railride._executors import add_executor_arguments, executor_from_args  # noqa: E402
+from railride.cli._common import Progress  # noqa: E402
 from railride.design.optimization import OBJECTIVES, DamperProblem, optimize_dampers, pareto_front  # noqa: E402
 
 
@@ -38,11 +43,14 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     add_executor_arguments(ap, "the grid checks")
     args = ap.parse_args(argv)
+    bar = Progress(len(_RUNS) * len(_STAGES) * 100, "optimize_dampers", enabled=not args.json)
     try:
-        results = run(args)
+        results = run(args, progress=bar)
     except RailrideError as exc:
+        bar.done()
         print(f"optimize_dampers.py: error: {exc}", file=sys.stderr)
         return 2
+    bar.done()
 
     if args.json:
         out = {v: {**r.to_dict(), "pareto": {f.against: f.to_dict() for f in fr}} for v, (r, fr) in results.items()}
@@ -51,8 +59,8 @@ def main(argv=None) -> int:
     else:
         for v, (r, _) in results.items():
             b = r.baseline
-            print(f"{v}: optimum {', '.join(f'{k} {x:.3f}' for k, x in r.optimum.items())}: ride index "
-                  f"{r.ride_index:.4f} (Table 2: {b['table2']['ride_index']:.4f}, no longitudinal: "
+            print(f"{v}: optimum {', '.join(f'{k} {x:.3f}' for k, x in r.optimum.items())}: {r.index_label} "
+                  f"{r.ride_index:.4f} (as given: {b['as_given']['ride_index']:.4f}, no longitudinal: "
                   f"{b['no_longitudinal']['ride_index']:.4f}); grid best {r.grid_check['ride_index']:.4f}, "
                   f"{r.evaluations} evaluations")
 
@@ -70,15 +78,38 @@ def main(argv=None) -> int:
     return 0
 
 
-def run(args) -> dict:
-    """Both variable sets: ``{variables: (OptimizationResult, [ParetoFront, ParetoFront])}``."""
+#: The variable sets run and their grid-check points per variable.
+_RUNS = (("stage", 41), ("coefficients", 7))
+
+#: The stages :func:`optimize_dampers` reports progress of, in order.
+_STAGES = ("global search", "grid check")
+
+
+def run(args, progress=None) -> dict:
+    """Both variable sets: ``{variables: (OptimizationResult, [ParetoFront, ParetoFront])}``.
+
+    ``progress(n, note)`` (e.g. a :class:`railride.cli._common.Progress`) is
+    advanced by 100 steps per stage of each run.
+    """
     results = {}
+    done = [0]
+
+    def stage_progress(k):
+        def report(stage, fraction):
+            if progress is None or stage not in _STAGES:
+                return
+            at = (k * len(_STAGES) + _STAGES.index(stage)) * 100 + int(round(100 * min(max(fraction, 0.0), 1.0)))
+            if at > done[0]:
+                progress(at - done[0], f"{_RUNS[k][0]}: {stage}")
+                done[0] = at
+        return report
+
     with executor_from_args(args) as ex:
-        for variables, grid in (("stage", 41), ("coefficients", 7)):
+        for k, (variables, grid) in enumerate(_RUNS):
             problem = DamperProblem(objective=args.objective, variables=variables, bounds=args.bounds,
                                     case=args.case, speeds_kmh=args.speed,
                                     extra_measures=["bogie-pitch", "damper-force"])
-            res = optimize_dampers(problem, grid_points=grid, executor=ex)
+            res = optimize_dampers(problem, grid_points=grid, executor=ex, progress=stage_progress(k))
             fronts = [pareto_front(m, problem, grid=res.grid) for m in ("bogie-pitch", "damper-force")]
             results[variables] = (res, fronts)
     return results

@@ -28,6 +28,7 @@ import sys
 
 import numpy as np
 
+from railride.cli._common import Progress
 from railride.paper.reproduction import FREQUENCY_READINGS, reproduce
 from railride.vehicle.parameters import VehicleParameters
 
@@ -77,11 +78,14 @@ def fit(rows):
     return res
 
 
-def run():
+def run(progress=None):
+    """Every reading at both frequency readings; ``progress(1, note)`` after each."""
     results = {}
     for freq_name, f in FREQUENCY_READINGS.items():
         for name, params in readings().items():
             rep = reproduce(params, frequency_hz=f, time_domain=False)
+            if progress is not None:
+                progress(1, f"{name}, {f:.4g} Hz")
             rows = pairs(rep)
             results.setdefault(freq_name, {})[name] = {
                 "frequency_hz": f,
@@ -120,7 +124,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
-    results = run()
+    bar = Progress(len(FREQUENCY_READINGS) * len(readings()), "parameter_sets", enabled=not args.json)
+    try:
+        results = run(bar)
+    finally:
+        bar.done()
     if args.json:
         sys.stdout.write(json.dumps(results) + "\n")
     else:
