@@ -109,10 +109,10 @@ def test_report_prints_the_centre_floor_beside_the_objective(flexible, tmp_path)
     build_study_report(res, out, sections=["optimization"])
     text = " ".join("\n".join(p.extract_text() for p in pypdf.PdfReader(str(out)).pages).split())
     indep = _rms(v, e.designs["optimum"]["weights"], "z_centre_ddot", W)
-    shown = f"{e.designs['optimum']['centre_rms']:.4g}"
+    shown = f"{e.designs['optimum']['centre_rms']:#.4g}"
     assert float(shown) == pytest.approx(indep, rel=RTOL)
     assert shown in text
-    assert f"{e.designs['no_longitudinal']['centre_rms']:.4g}" in text
+    assert f"{e.designs['no_longitudinal']['centre_rms']:#.4g}" in text
     assert "centre floor" in text
     assert ("makes the centre floor worse" in text) == e.optimum_worsens_centre
     assert "make the centre floor worse than none at all" in text         # the longitudinal elements, 9 Hz mode

@@ -260,7 +260,12 @@ def _index_or_rms(rms, indices, digits=4):
 
     ix = [f"{index_label(k).split(' (')[0]} {v:.3f}" for k, v in indices.items()
           if k in ("sperling_wz", "paper_pitch_index")]
-    return f"{rms:.{digits}g}" + (f" ({ix[0]})" if ix else "")
+    return f"{rms:#.{digits}g}" + (f" ({ix[0]})" if ix else "")
+
+
+def _pct(x) -> float:
+    """A change rounded for ``{:+.1f}`` without a negative zero (``-0.0 %``). [%]"""
+    return round(float(x), 1) + 0.0
 
 
 def _effect_notes(o, e, sig):
@@ -269,7 +274,7 @@ def _effect_notes(o, e, sig):
     w = weighting_label(e.centre_weighting)
     unit = e.centre_unit
     out = []
-    c, p = e.centre_change_pct, e.pitch_change_pct
+    c, p = _pct(e.centre_change_pct), _pct(e.pitch_change_pct)
     pair = (f"{d['optimum']['centre_rms']:.4g} against {d['as_given']['centre_rms']:.4g} {unit} for the vehicle as "
             f"given ({c:+.1f} %)")
     if e.optimum_worsens_centre:
@@ -281,7 +286,7 @@ def _effect_notes(o, e, sig):
     else:
         out.append(f"The optimum leaves the centre floor unchanged within the {sig:g} % significance threshold: "
                    f"{w} RMS {pair}; body pitch {p:+.1f} %.")
-    lc = e.longitudinal_centre_change_pct
+    lc = _pct(e.longitudinal_centre_change_pct)
     both = (f"{d['as_given']['centre_rms']:.4g} {unit} as given against {d['no_longitudinal']['centre_rms']:.4g} "
             f"{unit} without them ({lc:+.1f} %)")
     if e.longitudinal_worsens_centre:
@@ -323,9 +328,9 @@ def _section_optimization(ctx, res):
     ref = o.baseline["as_given"]
     gain = 100.0 * (o.objective["value"] / ref["objective"] - 1.0)
     head = ["design", "weights", f"objective RMS [{o.objective['unit']}]"]
-    rows = [["optimum", opt, f"{o.objective['value']:.4g}"],
-            ["the vehicle as given", "all 1", f"{ref['objective']:.4g}"],
-            ["no longitudinal elements", "all 0", f"{o.baseline['no_longitudinal']['objective']:.4g}"]]
+    rows = [["optimum", opt, f"{o.objective['value']:#.4g}"],
+            ["the vehicle as given", "all 1", f"{ref['objective']:#.4g}"],
+            ["no longitudinal elements", "all 0", f"{o.baseline['no_longitudinal']['objective']:#.4g}"]]
     if e is not None:
         head += [f"body pitch RMS [{'rad/s^2'}]", f"centre floor RMS [{e.centre_unit}]"]
         for r, k in zip(rows, ("optimum", "as_given", "no_longitudinal")):
@@ -430,9 +435,9 @@ def _conclusions(ctx, res):
         if e is not None:
             pts.append(f"At the optimum the centre floor ({weighting_label(e.centre_weighting)}) has RMS "
                        f"{e.designs['optimum']['centre_rms']:.4g} {e.centre_unit}, "
-                       f"{e.centre_change_pct:+.1f} % against the vehicle as given"
+                       f"{_pct(e.centre_change_pct):+.1f} % against the vehicle as given"
                        + (" (worse)" if e.optimum_worsens_centre else "")
-                       + f"; body pitch {e.pitch_change_pct:+.1f} %.")
+                       + f"; body pitch {_pct(e.pitch_change_pct):+.1f} %.")
     return [_heading(ctx, "Conclusions"),
             ListFlowable([ListItem(_p(ctx, _esc(t))) for t in pts], bulletType="bullet")]
 
