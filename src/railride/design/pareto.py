@@ -71,6 +71,19 @@ class ParetoFront:
                 f"{float(self.ride_index[0]):.4g}..{float(self.ride_index[-1]):.4g}, {self.against} "
                 f"{float(self.value[0]):.4g}..{float(self.value[-1]):.4g} {self.unit}")
 
+    @property
+    def index_label(self) -> str:
+        """What the front's ``ride_index`` is, by its honest name: Eq. (1) on the objective's RMS. [-]"""
+        from .optimization import MEASURES, _index_key
+
+        m = MEASURES.get(self.objective)
+        key = _index_key(m.outputs[0], m.weighting, m.unit) if m is not None else None
+        if key is not None:
+            from ..comfort.naming import index_label
+
+            return f"{index_label(key).split(' (')[0]} of {self.objective}, Eq. (1)"
+        return f"Eq. (1) on the RMS of {self.objective} (no comfort index)"  # e.g. pitch-We
+
     def plot(self, ax=None):
         """Scatter of every design with the front drawn; returns the Axes.
 

@@ -45,7 +45,7 @@ def _finish(ax, title: str) -> None:
 
 
 def plot_pareto_front(front, ax=None):
-    """Every grid design (grey dots) and the Pareto front (line): ride index against the other measure.
+    """Every grid design (grey dots) and the Pareto front (line): Eq. (1) on the objective against the other measure.
 
     Parameters
     ----------
@@ -65,7 +65,7 @@ def plot_pareto_front(front, ax=None):
     ax.plot(front.all_value, front.all_ride_index, ".", color="0.7", ms=3, label="designs (grid)")
     ax.plot(front.value, front.ride_index, "o-", color="C3", ms=4, label="Pareto front")
     ax.set_xlabel(f"{front.against} [{front.unit}]")
-    ax.set_ylabel(f"ride index of {front.objective}, Eq. (1) [-]")
+    ax.set_ylabel(f"{front.index_label} [-]")
     ax.legend(fontsize=8)
     return ax
 
