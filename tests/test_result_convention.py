@@ -58,13 +58,15 @@ NOT_RESULTS = {
 #: package and the study evaluation): their class-level gaps are reported as
 #: expected failures; a class whose gaps are gone fails, so that it moves to
 #: :data:`BUILDERS`.
-PENDING = {"ActiveResult", "FlexibilityResult", "StudyResult"}
+PENDING: set = set()
 #: Results of the study evaluation (another branch) that meet the class-level
 #: convention; their instances need a whole study evaluation (tests/test_study.py).
-ELSEWHERE = {"ComfortValue", "DesignComparison"}
+ELSEWHERE: set = set()
 
 #: Fields that ``to_dict`` deliberately gives in another form or leaves out.
 TO_DICT_FORM = {
+    "DesignComparison": {"key": "as track, speed_kmh, output and weighting"},
+    "ComfortValue": {"indices": "merged in under their own names (sperling_wz, paper_pitch_index, ...)"},
     "ActiveEvaluation": {k: "flattened as <output>_<metric> keys (the CLI's JSON form, ActiveEvaluation.metrics)"
                          for k in ("sperling_rms", "sperling_wz", "rms", "deflection_rms_m", "we_rms")},
     "ActuatorForces": {"rms_n": "as actuator_force_rms_n"},
@@ -276,7 +278,51 @@ def _active_comparison():
     return compare_with_passive(_instance("ControllerDesign"), "erri-low", 120.0)
 
 
+def _study_result():
+    # a small flexible study (two designs, one point, skyhook only): comfort, comparisons,
+    # flexibility and the active part from one evaluation
+    import railride as rr
+    from railride.study.spec import ActiveSpec
+    from railride.vehicle.car_body import CarBody
+
+    v = rr.VehicleParameters().replace(car_body=CarBody([9.0], 0.02))
+    s = rr.Study("convention", v, "inline",
+                 (rr.Design("as given"), rr.Design("no longitudinal", {"primary": 0.0, "secondary": 0.0})),
+                 rr.Case(points=("z_centre_ddot",), speeds_kmh=(120.0,), speed_range_kmh=(80.0, 160.0)),
+                 active=ActiveSpec(layouts=("secondary-vertical",), controllers=("skyhook",)))
+    return rr.evaluate_study(s, parts=("comfort", "flexibility", "active"))
+
+
+def _comfort_value():
+    return _instance("StudyResult").comfort[0]
+
+
+def _design_comparison():
+    return _instance("StudyResult").comparisons[0]
+
+
+def _active_result():
+    return _instance("StudyResult").active[0]
+
+
+def _flexibility_result():
+    return next(iter(_instance("StudyResult").flexibility.values()))
+
+
+def _optimization_effect():
+    from railride.study.spec import OptimizationSpec
+    import railride as rr
+
+    s = rr.Study("effect", rr.VehicleParameters(), "Table 2", (rr.Design("as given"),),
+                 rr.Case(points=("z_front_ddot",), speeds_kmh=(120.0,)),
+                 optimization=OptimizationSpec())
+    return rr.evaluate_study(s, parts=("optimization",)).optimization_effect
+
+
 BUILDERS = {
+    "StudyResult": _study_result, "ComfortValue": _comfort_value, "DesignComparison": _design_comparison,
+    "ActiveResult": _active_result, "FlexibilityResult": _flexibility_result,
+    "OptimizationEffect": _optimization_effect,
     "ControllerDesign": _controller_design, "ActiveEvaluation": _active_evaluation,
     "ActuatorForces": _actuator_forces, "ActiveComparison": _active_comparison,
     "ModalAnalysis": _modal, "Mode": _mode, "FrequencyResponse": _frequency_response,

@@ -141,7 +141,15 @@ class ActiveResult:
         ev = self.evaluation
         return {"layout": self.layout, "controller": self.controller, "floor_change_pct": self.floor_change_pct,
                 "pitch_change_pct": self.pitch_change_pct, "note": self.note,
-                "max_force_rms_n": None if ev is None else float(max(ev.actuator_force_rms_n))}
+                "max_force_rms_n": None if ev is None else float(max(ev.actuator_force_rms_n)),
+                "evaluation": None if ev is None else ev.to_dict(), "passive": self.passive.to_dict()}
+
+    def __str__(self):
+        if self.evaluation is None:
+            return f"{self.controller} on {self.layout}: not designed ({self.note})"
+        return (f"{self.controller} on {self.layout}: front floor (Sperling-weighted RMS) "
+                f"{self.floor_change_pct:+.1f} %, body pitch {self.pitch_change_pct:+.1f} % against passive, "
+                f"max actuator force RMS {max(self.evaluation.actuator_force_rms_n):.4g} N")
 
 
 @dataclass(frozen=True)
@@ -188,7 +196,17 @@ class FlexibilityResult:
         return {"design": self.design, "weighting": self.weighting, "track": self.track,
                 "speed_kmh": self.speed_kmh, "xi_m": self.xi_m.tolist(), "rms_flexible": self.rms_flexible.tolist(),
                 "rms_rigid": self.rms_rigid.tolist(), "centre_change_pct": self.centre_change_pct,
-                "bending_frequencies_hz": list(self.bending_frequencies_hz)}
+                "bending_frequencies_hz": list(self.bending_frequencies_hz),
+                "speed_sweep_flexible": self.speed_sweep_flexible.to_dict(),
+                "speed_sweep_rigid": self.speed_sweep_rigid.to_dict()}
+
+    def __str__(self):
+        modes = ", ".join(f"{f:g}" for f in self.bending_frequencies_hz)
+        w = self.weighting or "unweighted"
+        i = int(np.argmin(np.abs(self.xi_m)))
+        return (f"{self.design}, bending modes {modes} Hz, {self.track} at {self.speed_kmh:g} km/h, {w}: "
+                f"centre floor RMS {self.rms_flexible[i]:.4g} m/s^2 flexible vs {self.rms_rigid[i]:.4g} rigid "
+                f"({self.centre_change_pct:+.1f} %)")
 
 
 #: The designs an :class:`OptimizationEffect` compares, in order.
@@ -370,7 +388,7 @@ def _flexibility(study, params, models, speeds, parts) -> dict:
     return out
 
 
-@dataclass
+@dataclass(frozen=True)
 class StudyResult:
     """Every number of a study, computed in one run.
 
@@ -449,7 +467,15 @@ class StudyResult:
                 "flexibility": {k: v.to_dict() for k, v in self.flexibility.items()},
                 "optimization": None if opt is None else opt.to_dict(),
                 "optimization_effect": None if self.optimization_effect is None else self.optimization_effect.to_dict(),
-                "active": [a.to_dict() for a in self.active]}
+                "active": [a.to_dict() for a in self.active],
+                "speed_sweeps": [{"design": d, "output": o, "weighting": w, **v.to_dict()}
+                                 for (d, o, w), v in self.speed_sweeps.items()],
+                "psds": [{"output": o, "weighting": w, "design": d, **p.to_dict()}
+                         for (o, w), by in self.psds.items() for d, p in by.items()],
+                "transmissibility": [{"output": o, "design": d, **t.to_dict()}
+                                     for o, by in self.transmissibility.items() for d, t in by.items()],
+                "peaks": [{"output": o, "design": d, "peaks": [p.to_dict() for p in ps]}
+                          for o, by in self.peaks.items() for d, ps in by.items()]}
 
     def __str__(self):
         lines = [f"Study: {self.study.title} (vehicle: {self.study.vehicle_source})"]
