@@ -33,7 +33,7 @@ Report
     build_report, REPORT_SECTIONS
 
 Errors (each subclasses a builtin)
-    RailrideError, ParameterError, ModelError, ImproperOutputError, SignalError,
+    RailrideError, ParameterError, ArgumentTypeError, ModelError, ImproperOutputError, SignalError,
     WeightingError, TrackError, OptimizationError, ControllerError
 """
 
@@ -45,7 +45,7 @@ from ._version import __version__
 
 #: Public names and the module that defines each (imported on first use).
 _EXPORTS = {
-    "_errors": ['ControllerError', 'ImproperOutputError', 'ModelError', 'OptimizationError', 'ParameterError', 'RailrideError', 'SignalError', 'TrackError', 'WeightingError'],
+    "_errors": ['ArgumentTypeError', 'ControllerError', 'ImproperOutputError', 'ModelError', 'OptimizationError', 'ParameterError', 'RailrideError', 'SignalError', 'TrackError', 'WeightingError'],
     "vehicle.parameters": ['PARAMETER_SETS', 'TABLE2', 'VehicleParameters'],
     "vehicle.suspension": ['DOFS', 'TRACK_INPUTS', 'WHEEL_INPUTS', 'elements'],
     "vehicle.model": ['FLOOR_POINTS', 'FORMULATIONS', 'FrequencyResponse', 'HalfVehicle'],

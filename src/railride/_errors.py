@@ -16,6 +16,7 @@ __all__ = [
     "TrackError",
     "OptimizationError",
     "ControllerError",
+    "ArgumentTypeError",
 ]
 
 
@@ -53,3 +54,7 @@ class OptimizationError(RailrideError, ValueError):
 
 class ControllerError(RailrideError, ValueError):
     """An invalid active-suspension layout, weight or synthesis problem."""
+
+
+class ArgumentTypeError(ParameterError, TypeError):
+    """An argument of the wrong kind of object (also a :class:`TypeError`)."""

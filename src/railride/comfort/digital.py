@@ -47,7 +47,7 @@ import numpy as np
 from scipy import signal
 
 from .._errors import WeightingError
-from .._validate import finite_signal, sampling_rate
+from .._validate import finite_signal, real_array, sampling_rate
 from .filters import analog_sections, third_octave_frequencies, weighting_parameters, weighting_response
 
 __all__ = [
@@ -161,7 +161,7 @@ def digital_response(name: str, fs, frequency_hz) -> np.ndarray:
         ``frequency_hz``. [-]
     """
     sos = digital_sos(name, fs)
-    f = np.asarray(frequency_hz, dtype=float)
+    f = real_array("frequency_hz", frequency_hz, error=WeightingError, finite=False, nonempty=False, unit="Hz")
     _, h = signal.sosfreqz(sos, worN=f, fs=float(fs))
     return h
 

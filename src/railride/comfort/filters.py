@@ -25,6 +25,7 @@ import numpy as np
 
 from .._errors import WeightingError
 from .._lti import cascade_realization
+from .._validate import describe, real_array, real_number
 from .weighting_sets import WEIGHTING_PARAMETERS, SperlingParameters, WeightingParameters
 
 __all__ = [
@@ -119,7 +120,7 @@ def weighting_parameters(name: str) -> WeightingParameters | SperlingParameters:
         return WEIGHTING_PARAMETERS[name]
     except (KeyError, TypeError):
         raise WeightingError(
-            f"weighting: unknown name {name!r}; expected one of {', '.join(weighting_names())}"
+            f"weighting: unknown name {describe(name)}; expected one of {', '.join(weighting_names())}"
         ) from None
 
 
@@ -168,7 +169,6 @@ def _sperling_sections(p: SperlingParameters) -> list[AnalogSection]:
     return [first, second]
 
 
-@lru_cache(maxsize=None)
 def analog_sections(name: str) -> tuple[AnalogSection, ...]:
     """The weighting ``name`` as a cascade of analog sections.
 
@@ -183,6 +183,11 @@ def analog_sections(name: str) -> tuple[AnalogSection, ...]:
     -------
     tuple of AnalogSection
     """
+    return _analog_sections(weighting_parameters(name).name)
+
+
+@lru_cache(maxsize=None)
+def _analog_sections(name: str) -> tuple[AnalogSection, ...]:
     p = weighting_parameters(name)
     if isinstance(p, SperlingParameters):
         sections = _sperling_sections(p)
@@ -277,10 +282,7 @@ def weighting_response(name: str, frequency_hz) -> np.ndarray:
         For an unknown name or a negative / non-finite frequency.
     """
     sections = analog_sections(weighting_parameters(name).name)
-    try:
-        f = np.asarray(frequency_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise WeightingError(f"frequency_hz: expected numbers [Hz], got {type(frequency_hz).__name__}") from None
+    f = real_array("frequency_hz", frequency_hz, error=WeightingError, finite=False, nonempty=False, unit="Hz")
     if not np.all(np.isfinite(f)) or np.any(f < 0):
         bad = f[~np.isfinite(f) | (f < 0)].ravel()[0]
         raise WeightingError(f"frequency_hz: got {float(bad):g}; expected finite values >= 0 [Hz]")
@@ -307,10 +309,8 @@ def third_octave_frequencies(lo_hz: float = 0.1, hi_hz: float = 400.0, exact: bo
     numpy.ndarray
         Frequencies. [Hz]
     """
-    try:
-        lo, hi = float(lo_hz), float(hi_hz)
-    except (TypeError, ValueError):
-        raise WeightingError(f"lo_hz, hi_hz: expected frequencies in Hz, got {lo_hz!r}, {hi_hz!r}") from None
+    lo = real_number("lo_hz", lo_hz, "Hz", WeightingError, minimum=0, strict=True)
+    hi = real_number("hi_hz", hi_hz, "Hz", WeightingError, minimum=0, strict=True)
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo <= hi):
         raise WeightingError(f"lo_hz, hi_hz: expected finite 0 < lo_hz <= hi_hz [Hz], got {lo_hz!r}, {hi_hz!r}")
     mantissas = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)

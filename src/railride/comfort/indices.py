@@ -29,6 +29,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .._errors import ParameterError, SignalError
+from .._validate import describe, real_array, real_number, sampling_rate
 from .digital import weight_signal
 from .filters import weighting_response
 
@@ -86,13 +87,7 @@ _SPERLING_NAMES = {"vertical": "sperling-vertical", "lateral": "sperling-lateral
 
 
 def _nonnegative(value, name: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name}: got {value!r}; expected a number >= 0") from None
-    if not math.isfinite(v) or v < 0:
-        raise ParameterError(f"{name}: got {value!r}; expected a finite number >= 0")
-    return v
+    return real_number(name, value, minimum=0)
 
 
 def ride_index(rms, nonfinite: str = "raise"):
@@ -122,18 +117,18 @@ def ride_index(rms, nonfinite: str = "raise"):
     >>> round(ride_index(0.012), 3)
     1.173
     """
-    a = np.asarray(rms, dtype=float)
+    a = real_array("rms", rms, finite=False, nonempty=False)
     if nonfinite == "propagate":
         out = np.where(np.isposinf(a), np.inf, np.nan)
         ok = np.isfinite(a)
         if np.any(a[ok] < 0):
-            raise ParameterError(f"rms: expected values >= 0, got {rms!r}")
+            raise ParameterError(f"rms: expected values >= 0, got {describe(rms)}")
         out[ok] = SPERLING_EQ1_COEFFICIENT * a[ok] ** 0.3
         return float(out) if out.ndim == 0 else out
     if nonfinite != "raise":
         raise ParameterError(f"nonfinite: expected 'raise' or 'propagate', got {nonfinite!r}")
     if not np.all(np.isfinite(a)) or np.any(a < 0):
-        raise ParameterError(f"rms: expected finite values >= 0, got {rms!r}")
+        raise ParameterError(f"rms: expected finite values >= 0, got {describe(rms)}")
     out = SPERLING_EQ1_COEFFICIENT * a ** 0.3
     return float(out) if out.ndim == 0 else out
 
@@ -196,9 +191,9 @@ def sperling_wz_combined(values) -> float:
     float
         The combined W_z. [-]
     """
-    v = np.asarray(values, dtype=float).ravel()
+    v = real_array("values", values, finite=False, nonempty=False).ravel()
     if v.size == 0 or not np.all(np.isfinite(v)) or np.any(v < 0):
-        raise ParameterError(f"values: got {values!r}; expected a non-empty list of finite W_z >= 0")
+        raise ParameterError(f"values: got {describe(values)}; expected a non-empty list of finite W_z >= 0")
     return float(np.sum(v ** 10) ** 0.1)
 
 
@@ -349,11 +344,12 @@ def mean_comfort(a_x, a_y, a_z, fs, window_s: float = 5.0) -> MeanComfort:
     SignalError
         For signals of different length or shorter than one window.
     """
-    sig = [np.asarray(a, dtype=float) for a in (a_x, a_y, a_z)]
+    sig = [real_array(n, a, error=SignalError, finite=False, nonempty=False)
+           for n, a in (("a_x", a_x), ("a_y", a_y), ("a_z", a_z))]
     if any(s.ndim != 1 for s in sig) or len({s.size for s in sig}) != 1:
         raise SignalError(f"a_x, a_y, a_z: got shapes {[s.shape for s in sig]}; expected three 1-D "
                           f"arrays of the same length")
-    fs = float(fs)
+    fs = sampling_rate(fs)
     window = _nonnegative(window_s, "window_s")
     n = int(round(window * fs))
     if n < 1 or sig[0].size < n:

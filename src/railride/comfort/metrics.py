@@ -28,7 +28,7 @@ from scipy import signal
 
 from .._errors import ParameterError, SignalError
 from .._lti import sine_steady_state
-from .._validate import finite_signal, sampling_rate
+from .._validate import complex_number, describe, finite_signal, real_array, real_number, sampling_rate
 from .filters import weighting_response
 
 __all__ = [
@@ -337,10 +337,11 @@ def vibration_total_value(a_wx: float, a_wy: float, a_wz: float, factors=(1.0, 1
         except KeyError:
             raise ParameterError(f"factors: unknown set {factors!r}; expected one of "
                                  f"{', '.join(AXIS_FACTORS)} or a tuple (k_x, k_y, k_z)") from None
-    k = np.asarray(factors, dtype=float)
-    a = np.asarray([a_wx, a_wy, a_wz], dtype=float)
+    k = real_array("factors", factors, finite=False, nonempty=False)
+    a = np.array([real_number(n, v, "m/s^2", minimum=0)
+                  for n, v in (("a_wx", a_wx), ("a_wy", a_wy), ("a_wz", a_wz))])
     if k.shape != (3,) or not np.all(np.isfinite(k)) or np.any(k < 0):
-        raise ParameterError(f"factors: got {factors!r}; expected three finite values >= 0")
+        raise ParameterError(f"factors: got {describe(factors)}; expected three finite values >= 0")
     if not np.all(np.isfinite(a)) or np.any(a < 0):
         raise ParameterError(f"a_wx, a_wy, a_wz: got {tuple(a)}; expected finite RMS values >= 0")
     return float(np.sqrt(np.sum((k * a) ** 2)))
@@ -392,15 +393,9 @@ def steady_state_amplitude(response, frequency_hz: float, input_amplitude: float
     -------
     SteadyStateAmplitude
     """
-    h = complex(response)
-    f = float(frequency_hz)
-    a = float(input_amplitude)
-    if not (math.isfinite(h.real) and math.isfinite(h.imag)):
-        raise ParameterError(f"response: got {response!r}; expected a finite complex value")
-    if not math.isfinite(f) or f <= 0:
-        raise ParameterError(f"frequency_hz: got {frequency_hz!r}; expected a finite frequency > 0 [Hz]")
-    if not math.isfinite(a) or a < 0:
-        raise ParameterError(f"input_amplitude: got {input_amplitude!r}; expected a finite value >= 0")
+    h = complex_number("response", response)
+    f = real_number("frequency_hz", frequency_hz, "Hz", minimum=0, strict=True)
+    a = real_number("input_amplitude", input_amplitude, minimum=0)
     w = abs(complex(weighting_response(weighting, [f])[0]))
     amp, rms = (float(x) for x in sine_steady_state(h, a, w))
     return SteadyStateAmplitude(f, weighting, amp, rms)

@@ -21,6 +21,7 @@ anything else                      (RMS only)
 from __future__ import annotations
 
 from .._errors import ParameterError
+from .._validate import describe, text
 
 __all__ = ["SPERLING_WEIGHTINGS", "ISO_TRANSLATIONAL_WEIGHTINGS", "comfort_indices", "index_label"]
 
@@ -72,7 +73,10 @@ def comfort_indices(rms: float, output: str, weighting: str | None, unit: str | 
     from .indices import iso2631_comfort, ride_index
 
     if weighting is not None and not isinstance(weighting, str):
-        raise ParameterError(f"weighting: expected a weighting name or None, got {weighting!r}")
+        raise ParameterError(f"weighting: expected a weighting name or None, got {describe(weighting)}")
+    if unit is not None:
+        text("unit", unit, what="a unit")
+    text("output", output, what="an output name")
     out = {}
     if weighting in SPERLING_WEIGHTINGS and _translational(unit):
         out["sperling_wz"] = ride_index(rms)
@@ -98,6 +102,6 @@ def index_label(key: str) -> str:
     """
     labels = {"sperling_wz": "Sperling W_z", "paper_pitch_index": "paper pitch index (Eq. 1)",
               "iso2631_comfort": "ISO 2631-1 comfort band"}
-    if key not in labels:
-        raise ParameterError(f"key: expected one of {', '.join(labels)}, got {key!r}")
+    if not isinstance(key, str) or key not in labels:
+        raise ParameterError(f"key: expected one of {', '.join(labels)}, got {describe(key)}")
     return labels[key]

@@ -17,6 +17,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from .._errors import SignalError
+from .._validate import instance_of, real_array, real_number, sampling_rate
+from .measured import Measurement
 from .digital import weight_signal
 from .filters import weighting_parameters
 from .indices import iso2631_comfort, mean_comfort, sperling_scale, sperling_wz
@@ -58,6 +60,8 @@ def offset_warning(mean: float, std: float, channel: str = "") -> str | None:
         A sentence naming the mean when it is within :data:`GRAVITY_TOLERANCE`
         of +-g, or when ``|mean| > OFFSET_STD_RATIO * std``; else None.
     """
+    mean = real_number("mean", mean, "m/s^2", SignalError, finite=False)
+    std = real_number("std", std, "m/s^2", SignalError, finite=False)
     name = f"channel {channel!r}" if channel else "the channel"
     if abs(abs(mean) - STANDARD_GRAVITY) <= GRAVITY_TOLERANCE * STANDARD_GRAVITY:
         return (f"{name} has a mean of {mean:.4g} m/s^2, about gravity (g = {STANDARD_GRAVITY} m/s^2): "
@@ -163,7 +167,7 @@ def _exceeded(check: BasicMethodCheck) -> list[dict]:
 
 
 def _channel_stats(samples, remove_mean: bool):
-    x = np.asarray(samples, dtype=float)
+    x = real_array("samples", samples, error=SignalError, finite=False, nonempty=False)
     if x.ndim != 1 or x.size < 2:
         raise SignalError(f"samples: expected a 1-D record of at least 2 samples, got shape {x.shape}")
     mean = float(np.mean(x))
@@ -200,6 +204,7 @@ def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove
     ParameterError
         For an unknown weighting name.
     """
+    fs_hz = sampling_rate(fs_hz, "fs_hz")
     x, mean, std = _channel_stats(samples, remove_mean)
     duration = x.size / fs_hz
     if duration < MTVV_INTEGRATION_S:
@@ -259,6 +264,7 @@ def evaluate_record(measurement, channel: str | None = None, weighting: str | No
     """
     from .._errors import ParameterError
 
+    instance_of("measurement", measurement, Measurement, "a Measurement (load_measurement)")
     if channel is None:
         if len(measurement.channels) != 1:
             raise ParameterError(f"channel: the record has {len(measurement.channels)} channels "
@@ -320,6 +326,7 @@ def evaluate_mean_comfort(measurement, remove_mean: bool = False) -> MeanComfort
     SignalError
         A missing axis channel or a record shorter than one 5-s window.
     """
+    instance_of("measurement", measurement, Measurement, "a Measurement (load_measurement)")
     lower = {name.lower(): name for name in measurement.channels}
     missing = [axis for axis in ("x", "y", "z") if axis not in lower]
     if missing:
