@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import ParameterError
+from .._validate import integer, path_like, real_array
 
 __all__ = ["CarBody", "ModeShapeTable", "free_free_roots", "beam_shape", "read_mode_shapes",
            "DEFAULT_BENDING_DAMPING", "bending_dof_names"]
@@ -49,6 +50,10 @@ __all__ = ["CarBody", "ModeShapeTable", "free_free_roots", "beam_shape", "read_m
 #: Modal damping ratio used when none is given. [-] A value often assumed
 #: for a passenger car body's vertical bending; give the measured one.
 DEFAULT_BENDING_DAMPING = 0.02
+
+#: Most bending modes (or beam roots) computed: a guard against a count that
+#: would only exhaust memory, far above any car body model. [-]
+_MAX_MODES = 10_000
 
 
 def bending_dof_names(n: int) -> tuple[str, ...]:
@@ -63,6 +68,7 @@ def bending_dof_names(n: int) -> tuple[str, ...]:
     -------
     tuple of str
     """
+    n = integer("n", n, minimum=0, maximum=_MAX_MODES)
     return tuple(f"bending_{i}" for i in range(1, n + 1))
 
 
@@ -86,8 +92,9 @@ def free_free_roots(n: int) -> np.ndarray:
     """
     from scipy.optimize import brentq
 
-    out = np.empty(int(n))
-    for k in range(1, int(n) + 1):
+    n = integer("n", n, minimum=0, maximum=_MAX_MODES)
+    out = np.empty(n)
+    for k in range(1, n + 1):
         # cos x = 1/cosh x has exactly one root in [k pi, (k+1) pi] for k >= 1
         out[k - 1] = brentq(lambda x: math.cos(x) - 1.0 / math.cosh(x) if x < 700 else math.cos(x),
                             k * math.pi, (k + 1) * math.pi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
@@ -118,8 +125,9 @@ def beam_shape(k: int, s_over_l, derivative: int = 0) -> np.ndarray:
     -------
     numpy.ndarray
     """
+    k = integer("k", k, minimum=1, maximum=_MAX_MODES)
     x = free_free_roots(k)[-1]
-    u = np.asarray(s_over_l, dtype=float) * x
+    u = real_array("s_over_l", s_over_l, finite=False, nonempty=False) * x
     den = math.sinh(x) - math.sin(x)
     sigma = (math.cosh(x) - math.cos(x)) / den
     one_minus = (math.cos(x) - math.sin(x) - math.exp(-x)) / den    # 1 - sigma, exact
@@ -168,9 +176,9 @@ class ModeShapeTable:
     path: str | None = None
 
     def __post_init__(self):
-        xi = np.asarray(self.xi, dtype=float)
-        vals = np.asarray(self.values, dtype=float)
         src = self.source
+        xi = real_array(f"{src}: xi", self.xi, finite=False, nonempty=False, unit="m")
+        vals = real_array(f"{src}: values", self.values, finite=False, nonempty=False)
         if xi.ndim != 1 or xi.size < 4:
             raise ParameterError(f"{src}: expected at least 4 positions xi, got {xi.size}")
         if not np.all(np.isfinite(xi)):
@@ -231,7 +239,7 @@ def read_mode_shapes(path, source: str | None = None) -> ModeShapeTable:
     -------
     ModeShapeTable
     """
-    path = Path(path)
+    path = Path(path_like("path", path))
     src = source or f"mode_shapes {str(path)!r}"
     try:
         text = path.read_text(encoding="utf-8")
@@ -267,6 +275,14 @@ def read_mode_shapes(path, source: str | None = None) -> ModeShapeTable:
 
 
 # ------------------------------------------------------------ validators
+def _float(v: Real) -> float:
+    """``float(v)``, or inf for an integer too large for a float."""
+    try:
+        return float(v)
+    except OverflowError:
+        return math.inf
+
+
 def check_bending_frequencies(values, field_name: str = "car_body.bending_frequencies") -> tuple:
     """Validate bending frequencies: a non-empty list of finite values > 0. [Hz]"""
     if isinstance(values, (Real, str)) and not isinstance(values, bool):
@@ -279,7 +295,7 @@ def check_bending_frequencies(values, field_name: str = "car_body.bending_freque
         raise ParameterError(f"{field_name}: expected at least one frequency [Hz], got none")
     out = []
     for i, v in enumerate(values):
-        if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(v) or not v > 0:
+        if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(_float(v)) or not v > 0:
             raise ParameterError(
                 f"{field_name}[{i}]: expected a finite frequency > 0 Hz (zero bending stiffness is "
                 f"not a bending mode; leave out the car body for a rigid one), got {v!r}")
@@ -300,7 +316,7 @@ def check_bending_damping(values, n_modes: int, field_name: str = "car_body.bend
                              f"frequency), got {len(values)}")
     out = []
     for i, v in enumerate(values):
-        if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(v) or not 0 <= v < 1:
+        if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(_float(v)) or not 0 <= v < 1:
             raise ParameterError(f"{field_name}[{i}]: expected a damping ratio 0 <= zeta < 1, got {v!r}")
         out.append(float(v))
     return tuple(out * n_modes if len(out) == 1 else out)
@@ -351,7 +367,7 @@ class CarBody:
         object.__setattr__(self, "bending_damping", check_bending_damping(self.bending_damping, len(f)))
         if self.length is not None:
             L = self.length
-            if isinstance(L, bool) or not isinstance(L, Real) or not math.isfinite(L) or not L > 0:
+            if isinstance(L, bool) or not isinstance(L, Real) or not math.isfinite(_float(L)) or not L > 0:
                 raise ParameterError(f"car_body.length: expected a finite length > 0 m, got {L!r}")
             object.__setattr__(self, "length", float(L))
         if self.mode_shapes is not None:

@@ -42,7 +42,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from .._errors import ModelError
+from .._errors import ArgumentTypeError, ModelError
+from .._validate import describe
 from .suspension import DOFS
 
 __all__ = ["Mode", "ModalAnalysis", "modal_analysis"]
@@ -247,6 +248,9 @@ def modal_analysis(model) -> ModalAnalysis:
         :data:`MAX_RATE_SPREAD`, or the eigenvalues cannot all be accounted
         for.
     """
+    if not all(hasattr(model, a) for a in ("M", "C", "K")):
+        raise ArgumentTypeError(f"model: expected a HalfVehicle (an object with mass, damping and stiffness "
+                                f"matrices M, C, K), got {type(model).__name__} {describe(model)}")
     M, C, K = (np.asarray(x, dtype=float) for x in (model.M, model.C, model.K))
     dofs = tuple(getattr(model, "dofs", DOFS))
     n = M.shape[0]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import instance_of
 from .parameters import VehicleParameters
 from .suspension import DOFS, element_names
 
@@ -67,6 +68,7 @@ def paper_force_distribution(p: VehicleParameters) -> np.ndarray:
     numpy.ndarray
         ``s_ie``, shape (9, 12).
     """
+    instance_of("p", p, VehicleParameters)
     lc, lb, h2c, h2b, h1b = p.l_c, p.l_b, p.h_2c, p.h_2b, p.h_1b
     names = element_names()
     col = {n: j for j, n in enumerate(names)}

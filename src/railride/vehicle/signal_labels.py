@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import re
 
+from .._validate import text as _text
+
 __all__ = ["signal_label", "weighting_label"]
 
 _BODY = {"c": "body", "b1": "front bogie", "b2": "rear bogie"}
@@ -49,7 +51,7 @@ def signal_label(name: str, unit: bool = True) -> str:
     >>> signal_label("floor@-3.5", unit=False)
     'floor vertical acceleration at xi = -3.5 m'
     """
-    text, u = name, ""
+    text, u = _text("name", name, what="a signal name"), ""
     m = _DOF_RE.match(name)
     if m:
         motion, body, deriv = m.group(1), m.group(2), m.group(3) or ""
@@ -87,6 +89,7 @@ def weighting_label(weighting: str | None) -> str:
     """
     if weighting is None or weighting == "none":
         return "unweighted"
+    _text("weighting", weighting, what="a weighting name or None")
     if weighting.startswith("sperling-"):
         return f"Sperling-weighted ({weighting.split('-', 1)[1]})"
     return f"{weighting}-weighted"

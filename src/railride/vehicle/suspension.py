@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validate import instance_of
 from .parameters import VehicleParameters
 
 __all__ = ["DOFS", "WHEEL_INPUTS", "TRACK_INPUTS", "Element", "elements", "element_names", "model_dofs"]
@@ -66,6 +67,7 @@ def model_dofs(p: VehicleParameters) -> tuple[str, ...]:
     -------
     tuple of str
     """
+    instance_of("p", p, VehicleParameters)
     return DOFS if p.car_body is None else DOFS + p.car_body.dofs
 _INPUT_INDEX = {n: i for i, n in enumerate(WHEEL_INPUTS)}
 
@@ -130,6 +132,7 @@ def elements(p: VehicleParameters) -> tuple[Element, ...]:
         rear), primary vertical (wheels 1-4), primary longitudinal
         (wheels 1-4), with the deflections of Eqs. (2)-(10).
     """
+    instance_of("p", p, VehicleParameters)
     lc, lb, h2c, h2b, h1b = p.l_c, p.l_b, p.h_2c, p.h_2b, p.h_1b
     out = [
         _element("z2_front", "secondary", "z", p.k_2z, p.c_2z,
