@@ -15,7 +15,7 @@ import numpy as np
 
 from ._errors import ArgumentTypeError, ParameterError, SignalError
 
-__all__ = ["complex_number", "describe", "finite_signal", "instance_of", "integer", "path_like", "positive_float",
+__all__ = ["complex_array", "complex_number", "describe", "finite_signal", "instance_of", "integer", "path_like", "positive_float",
            "real_array", "real_number", "sampling_rate", "text"]
 
 #: Longest shown value in a message [characters].
@@ -253,6 +253,38 @@ def real_array(name: str, value, ndim=None, error: type = ParameterError, finite
         i = np.unravel_index(int(np.flatnonzero(~np.isfinite(x))[0]), x.shape) if x.ndim else ()
         where = f"[{', '.join(map(str, i))}]" if x.ndim else ""
         raise error(f"{name}{where} is {float(x[i])!r}; expected finite values{suffix}")
+    return x
+
+
+def complex_array(name: str, value, error: type = ParameterError) -> np.ndarray:
+    """An array of numbers (complex allowed), as complex; text and ragged nesting refused.
+
+    Parameters
+    ----------
+    name : str
+        Field name used in the message.
+    value : array_like
+        The values.
+    error : type
+        Exception class to raise (a railride error).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``np.asarray(value, dtype=complex)``.
+
+    Examples
+    --------
+    >>> complex_array("poles", [-1 + 2j]).tolist()
+    [(-1+2j)]
+    """
+    if isinstance(value, (str, bytes, bytearray, dict, set)):
+        raise error(f"{name}: expected an array of numbers, got {type(value).__name__} {describe(value)}")
+    try:
+        x = np.asarray(value, dtype=complex)
+    except (TypeError, ValueError, OverflowError):
+        raise error(f"{name}: expected an array of numbers, got {type(value).__name__} "
+                    f"{describe(value)}") from None
     return x
 
 

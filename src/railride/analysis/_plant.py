@@ -9,6 +9,7 @@ import control
 import numpy as np
 from .._errors import ModelError, ParameterError, TrackError, WeightingError
 from .._lti import tf_realization
+from .._validate import real_array
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import VehicleParameters
 from ..vehicle.suspension import TRACK_INPUTS
@@ -215,7 +216,7 @@ class _Plant:
 
     def response(self, frequency_hz, inputs=TRACK_INPUTS) -> np.ndarray:
         """Complex response to the given inputs, shape (n_in, n_f)."""
-        f = np.atleast_1d(np.asarray(frequency_hz, float))
+        f = np.atleast_1d(real_array("frequency_hz", frequency_hz, unit="Hz"))
         if self.kind == "model":
             parts = [self.system.frequency_response(f[k:k + _CHUNK], inputs=list(inputs),
                                                     outputs=[self.output]).response[0]

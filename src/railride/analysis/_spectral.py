@@ -31,6 +31,11 @@ import math
 import numpy as np
 
 from .._errors import ParameterError, TrackError
+from .._validate import integer, real_array
+
+#: Largest grid density accepted (points per decade or per ripple period): far
+#: above what any RMS needs; a guard against grids that would exhaust memory.
+_MAX_POINTS = 100_000
 from ..track.spectra import load_track, speed_ms, wheel_delays
 from ..vehicle.parameters import VehicleParameters
 
@@ -88,6 +93,8 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
         (spectra reaching zero wavenumber) is added by the integrators as one
         rectangle.
     """
+    points_per_decade = integer("points_per_decade", points_per_decade, minimum=1, maximum=_MAX_POINTS)
+    points_per_period = integer("points_per_period", points_per_period, minimum=0, maximum=_MAX_POINTS)
     spec = load_track(track)
     v = speed_ms(speed_kmh)
     band_lo, band_hi = spec.band_hz(speed_kmh)
@@ -155,8 +162,11 @@ def integrate_psd(frequency_hz, psd, from_zero: bool = False):
     float or numpy.ndarray
         The variance, a float for a 1-D ``psd``, else shape (...). [unit^2]
     """
-    f = np.asarray(frequency_hz, float)
-    S = np.asarray(psd, float)
+    f = real_array("frequency_hz", frequency_hz, ndim=1, finite=False, nonempty=False, unit="Hz")
+    S = real_array("psd", psd, finite=False, nonempty=False)
+    if S.ndim < 1 or S.shape[-1] != f.size:
+        raise ParameterError(f"psd: got shape {S.shape}; expected a last axis of {f.size} values, one per "
+                             f"frequency")
     f1, f2, S1, S2 = f[:-1], f[1:], S[..., :-1], S[..., 1:]
     out = 0.5 * (S1 + S2) * (f2 - f1)
     coarse = np.flatnonzero((f1 > 0) & (f2 > 1.01 * f1))

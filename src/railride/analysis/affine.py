@@ -5,6 +5,7 @@
 from __future__ import annotations
 import numpy as np
 from .._errors import ModelError, ParameterError
+from .._validate import real_array
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import VehicleParameters, check_weight
 
@@ -289,11 +290,14 @@ def stage_coefficients(base, primary, secondary) -> np.ndarray:
     numpy.ndarray
         Shape (N, 4), N the number of weight pairs.
     """
-    wp = np.atleast_1d(np.asarray(primary, dtype=float)).ravel()
-    ws = np.atleast_1d(np.asarray(secondary, dtype=float)).ravel()
+    wp = np.atleast_1d(real_array("primary", primary, finite=False, nonempty=False)).ravel()
+    ws = np.atleast_1d(real_array("secondary", secondary, finite=False, nonempty=False)).ravel()
     _check_weights("primary", wp)
     _check_weights("secondary", ws)
-    base = np.asarray(base, dtype=float)
+    if wp.size == 0 or wp.shape != ws.shape:
+        raise ParameterError(f"primary, secondary: got {wp.size} and {ws.size} weights; expected the same "
+                             f"number, at least one")
+    base = _base(base)
     return np.column_stack([wp * base[0], wp * base[1], ws * base[2], ws * base[3]])
 
 
@@ -313,11 +317,22 @@ def coefficient_weights(base, weights) -> np.ndarray:
     numpy.ndarray
         ``weights * base``, shape (N, 4). [N/m, N s/m, N/m, N s/m]
     """
-    w = np.asarray(weights, dtype=float)
+    w = real_array("weights", weights, ndim=(1, 2), finite=False)
     w = w[None, :] if w.ndim == 1 else w
+    if w.shape[1] != len(COEFFICIENTS):
+        raise ParameterError(f"weights: got shape {w.shape}; expected (N, {len(COEFFICIENTS)}) or "
+                             f"({len(COEFFICIENTS)},), one weight per {', '.join(COEFFICIENTS)}")
     for i, c in enumerate(COEFFICIENTS):
         _check_weights(c, w[:, i])
-    return w * np.asarray(base, dtype=float)[None, :]
+    return w * _base(base)[None, :]
+
+
+def _base(base) -> np.ndarray:
+    b = real_array("base", base)
+    if b.shape != (len(COEFFICIENTS),):
+        raise ParameterError(f"base: got shape {b.shape}; expected ({len(COEFFICIENTS)},), the reference "
+                             f"{', '.join(COEFFICIENTS)}")
+    return b
 
 
 

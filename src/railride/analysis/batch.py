@@ -52,9 +52,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 import numpy as np
-from .._errors import ModelError, ParameterError, TrackError
+from .._errors import ArgumentTypeError, ModelError, ParameterError, TrackError
 from .._lti import second_order_realization, sine_steady_state
-from .._validate import positive_float
+from .._validate import describe, instance_of, positive_float, real_number
 from ..vehicle.suspension import WHEEL_INPUTS
 from ._spectral import check_grid, integration_grid, psd_variance
 from .affine import AffineHalfVehicle
@@ -178,10 +178,17 @@ def _as_case(case, **kw):
 
 # -------------------------------------------------------------- evaluator
 def _signal_list(signals):
+    if isinstance(signals, str) or not isinstance(signals, (list, tuple)):
+        raise ArgumentTypeError(f"signals: expected a list of output names or (output, weighting) pairs, "
+                                f"got {type(signals).__name__} {describe(signals)}")
     out = []
-    for s in signals:
+    for i, s in enumerate(signals):
         if isinstance(s, str):
             s = (s, None)
+        if not (isinstance(s, (list, tuple)) and len(s) == 2 and isinstance(s[0], str)
+                and (s[1] is None or isinstance(s[1], str))):
+            raise ArgumentTypeError(f"signals[{i}]: expected an output name or an (output, weighting) pair of "
+                                    f"strings, got {describe(s)}")
         o, w = s
         out.append((str(o), None if w in (None, "none", "") else str(w)))
     if not out:
@@ -257,13 +264,14 @@ class ResponseEvaluator:
     def __init__(self, signals, case, model: AffineHalfVehicle | None = None, frequency_hz=None,
                  method: str = "auto", cond_limit: float = _COND_LIMIT, residue_rtol: float = _RESIDUE_RTOL):
         self.model = model if model is not None else AffineHalfVehicle()
+        instance_of("model", self.model, AffineHalfVehicle)
         self.case = case
         self.signals = _signal_list(signals)
         self.outputs = sorted({o for o, _ in self.signals}, key=self.model.output_index)
         self._sig_out = np.array([self.outputs.index(o) for o, _ in self.signals])
         self.method = None
-        self.cond_limit = float(cond_limit)
-        self.residue_rtol = float(residue_rtol)
+        self.cond_limit = real_number("cond_limit", cond_limit, finite=False)
+        self.residue_rtol = real_number("residue_rtol", residue_rtol, finite=False)
         if isinstance(case, SineCase):
             f = np.array([case.frequency_hz])
             self._jin = WHEEL_INPUTS.index(case.wheel)

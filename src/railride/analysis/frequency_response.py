@@ -15,6 +15,7 @@ from ..comfort.indices import ride_index
 from ..track.spectra import wheel_delays
 from ._plant import _Plant, _TWO_PI, _check_modes, _resolve_weighting
 from .._lti import minimal_realization, sine_steady_state
+from .._validate import real_number
 from .random_response import _weighted_unit, coherent_input
 
 __all__ = ['h2_norm', 'transmissibility', 'Transmissibility', 'sine_response', 'SineResponse']
@@ -288,14 +289,8 @@ def sine_response(model, output, frequency_hz: float = 1.0, amplitude: float = 0
     -------
     SineResponse
     """
-    try:
-        f0, a0 = float(frequency_hz), float(amplitude)
-    except (TypeError, ValueError):
-        raise ParameterError(f"frequency_hz, amplitude: expected numbers, got {frequency_hz!r}, {amplitude!r}") from None
-    if not (math.isfinite(f0) and f0 > 0):
-        raise ParameterError(f"frequency_hz: expected a finite frequency > 0 Hz, got {frequency_hz!r}")
-    if not (math.isfinite(a0) and a0 >= 0):
-        raise ParameterError(f"amplitude: expected a finite amplitude >= 0 m, got {amplitude!r}")
+    f0 = real_number("frequency_hz", frequency_hz, "Hz", minimum=0, strict=True)
+    a0 = real_number("amplitude", amplitude, "m", minimum=0)
     tr = transmissibility(model, output, input, [f0], speed_kmh, params, weighting)
     h = complex(tr.response[0])
     peak, rms = (float(x) for x in sine_steady_state(h, a0))

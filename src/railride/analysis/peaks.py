@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._errors import ParameterError
+from .._validate import integer, real_array, real_number
 
 __all__ = ["Peak", "resonance_peaks"]
 
@@ -69,8 +70,8 @@ def resonance_peaks(frequency_hz, magnitude, prominence_db: float = 0.5, max_pea
     """
     from scipy.signal import find_peaks
 
-    f = np.asarray(frequency_hz, dtype=float)
-    h = np.asarray(magnitude, dtype=float)
+    f = real_array("frequency_hz", frequency_hz, finite=False, nonempty=False, unit="Hz")
+    h = real_array("magnitude", magnitude, finite=False, nonempty=False)
     if f.ndim != 1 or f.shape != h.shape or f.size < 3:
         raise ParameterError(f"frequency_hz, magnitude: expected two 1-D arrays of the same length >= 3, "
                              f"got shapes {f.shape} and {h.shape}")
@@ -78,6 +79,8 @@ def resonance_peaks(frequency_hz, magnitude, prominence_db: float = 0.5, max_pea
         raise ParameterError("frequency_hz: expected finite, increasing frequencies > 0 Hz")
     if not (np.all(np.isfinite(h)) and np.all(h >= 0)):
         raise ParameterError("magnitude: expected finite values >= 0")
+    prominence_db = real_number("prominence_db", prominence_db, "dB", minimum=0)
+    max_peaks = integer("max_peaks", max_peaks, minimum=0)
     db = 20 * np.log10(np.maximum(h, np.finfo(float).tiny))
     idx, _ = find_peaks(db, prominence=prominence_db)
     peaks = []

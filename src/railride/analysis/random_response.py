@@ -50,6 +50,7 @@ from ..track.spectra import load_track, speed_ms, wheel_delays
 from ._spectral import RIPPLE_TOL, integrate_psd, integration_grid, power_law_tail, psd_variance, ripple_band
 from ._plant import _Plant, _Responses, _TWO_PI, _check_modes, _resolve_weighting
 from .._lti import minimal_realization, series
+from .._validate import real_array
 
 __all__ = ['RIDE_METHODS', 'coherent_input', 'integration_grid', 'integrate_psd', 'wheel_response', 'coherent_response', 'track_response_rms', 'ride_metric', 'RideMetric', 'output_psd', 'OutputPSD', 'speed_sweep', 'SpeedSweep']
 
@@ -75,8 +76,8 @@ def coherent_input(frequency_hz, delays) -> np.ndarray:
         ``exp(-j 2 pi f tau_i)``, complex, shape (n_wheels, n_f). The output
         per unit track displacement is ``sum_i H_i(f) e_i(f)``.
     """
-    f = np.atleast_1d(np.asarray(frequency_hz, float))
-    tau = np.atleast_1d(np.asarray(delays, float))
+    f = np.atleast_1d(real_array("frequency_hz", frequency_hz, ndim=(0, 1), finite=False, unit="Hz"))
+    tau = np.atleast_1d(real_array("delays", delays, ndim=(0, 1), finite=False, unit="s"))
     return np.exp(-1j * _TWO_PI * tau[:, None] * f[None, :])
 
 
@@ -123,7 +124,7 @@ def coherent_response(system, output, frequency_hz, speed_kmh, params=None) -> n
         Complex, shape (n_f,). [output unit / m]
     """
     plant = _Plant(system, output, params)
-    f = np.atleast_1d(np.asarray(frequency_hz, float))
+    f = np.atleast_1d(real_array("frequency_hz", frequency_hz, unit="Hz"))
     E = coherent_input(f, wheel_delays(plant.params, speed_kmh))
     return np.sum(plant.response(f) * E, axis=0)
 
@@ -693,7 +694,8 @@ def speed_sweep(system, output, track, speeds_kmh, params=None, weighting=None,
     -------
     SpeedSweep
     """
-    speeds = np.atleast_1d(np.asarray(speeds_kmh, float))
+    speeds = np.atleast_1d(real_array("speeds_kmh", speeds_kmh, error=TrackError, finite=False,
+                                      nonempty=False, unit="km/h"))
     if speeds.size == 0:
         raise TrackError("speeds_kmh: expected at least one speed")
     for s in speeds:

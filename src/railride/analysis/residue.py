@@ -5,6 +5,7 @@ by residues (no frequency grid).
 from __future__ import annotations
 import numpy as np
 from .._errors import ModelError, ParameterError
+from .._validate import complex_array, real_array
 from .._lti import PartialFractions
 
 __all__ = ['residue_variance']
@@ -112,9 +113,9 @@ def residue_variance(poles, residues, delays) -> np.ndarray:
     >>> float(residue_variance([[-2.0]], [[[1.0]]], [0.0])[0])
     0.25
     """
-    lam = np.asarray(poles, dtype=complex)
-    r = np.asarray(residues, dtype=complex)
-    tau = np.atleast_1d(np.asarray(delays, dtype=float))
+    lam = complex_array("poles", poles)
+    r = complex_array("residues", residues)
+    tau = np.atleast_1d(real_array("delays", delays, finite=False, nonempty=False, unit="s"))
     if lam.ndim != 2 or r.ndim != 3 or r.shape[0] != lam.shape[0] or r.shape[2] != lam.shape[1] \
             or r.shape[1] != tau.size:
         raise ParameterError(f"residues: expected shape (N, {tau.size}, L) with poles (N, L), got "

@@ -19,6 +19,7 @@ import control
 import numpy as np
 
 from .._errors import ParameterError, SignalError
+from .._validate import describe, instance_of, real_array, real_number
 from ..vehicle.model import HalfVehicle
 from ..vehicle.suspension import DOFS, WHEEL_INPUTS
 
@@ -143,8 +144,8 @@ def time_vector(duration_s: float, fs_hz: float) -> np.ndarray:
         For a non-positive value or more than ``MAX_SAMPLES`` samples.
     """
     for name, v in (("duration_s", duration_s), ("fs_hz", fs_hz)):
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-            raise ParameterError(f"{name}: expected a finite value > 0, got {v!r}")
+        if not (isinstance(v, (int, float)) and np.isfinite(_float(v)) and v > 0):
+            raise ParameterError(f"{name}: expected a finite value > 0, got {describe(v)}")
     n = int(round(duration_s * fs_hz)) + 1
     if n > MAX_SAMPLES:
         raise ParameterError(f"duration_s: {duration_s!r} s at fs_hz {fs_hz!r} Hz gives {n} samples; expected at "
@@ -164,8 +165,10 @@ def check_sampling(fs_hz: float, frequency_hz: float) -> None:
     frequency_hz : float
         Highest input frequency. [Hz]
     """
-    need = MIN_SAMPLES_PER_PERIOD * float(frequency_hz)
-    if not float(fs_hz) >= need:
+    frequency_hz = real_number("frequency_hz", frequency_hz, "Hz", minimum=0)
+    fs_hz = real_number("fs_hz", fs_hz, "Hz", minimum=0, strict=True)
+    need = MIN_SAMPLES_PER_PERIOD * frequency_hz
+    if not fs_hz >= need:
         raise ParameterError(f"fs_hz: expected at least {MIN_SAMPLES_PER_PERIOD} samples per period of the "
                              f"{frequency_hz:g} Hz input, i.e. >= {need:g} Hz; got {fs_hz:g} Hz")
 
@@ -188,9 +191,9 @@ def sine_input(t, amplitude: float = 0.01, frequency_hz: float = 1.0):
         [m] and [m/s].
     """
     for name, v in (("amplitude", amplitude), ("frequency_hz", frequency_hz)):
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-            raise ParameterError(f"{name}: expected a finite value > 0, got {v!r}")
-    t = np.asarray(t, dtype=float)
+        if not (isinstance(v, (int, float)) and np.isfinite(_float(v)) and v > 0):
+            raise ParameterError(f"{name}: expected a finite value > 0, got {describe(v)}")
+    t = real_array("t", t, error=SignalError, finite=False, nonempty=False, unit="s")
     w = 2 * np.pi * frequency_hz
     return amplitude * np.sin(w * t), amplitude * w * np.cos(w * t)
 
@@ -233,12 +236,7 @@ def track_input(params, track, speed_kmh: float, t, seed=None, ramp_s: float = 2
     if seed is not None and not isinstance(seed, np.random.Generator):
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ParameterError(f"seed: expected a whole number >= 0 (or a numpy Generator), got {seed!r}")
-    try:
-        ramp = float(ramp_s)
-    except (TypeError, ValueError):
-        raise ParameterError(f"ramp_s: expected a fade-in time in s, got {ramp_s!r}") from None
-    if not (np.isfinite(ramp) and ramp > 0):
-        raise ParameterError(f"ramp_s: expected a finite fade-in time > 0 s, got {ramp_s!r}")
+    ramp = real_number("ramp_s", ramp_s, "s (the fade-in time)", minimum=0, strict=True)
     if not ramp < t[-1]:
         raise ParameterError(f"duration_s: {t[-1]:g} s is not longer than the {ramp:g} s fade-in of the "
                              f"track input; expected a longer duration")
@@ -246,15 +244,20 @@ def track_input(params, track, speed_kmh: float, t, seed=None, ramp_s: float = 2
     length = v * t[-1] + float(np.max(wheel_offsets(params))) + 4 * dx
     profile = random_profile(track, length, dx_m=dx, seed=seed)
     z = profile.wheel_inputs(params, speed_kmh, t)
-    z = z * np.where(t < ramp_s, 0.5 - 0.5 * np.cos(np.pi * t / ramp_s), 1.0)   # one fade for all wheels
+    z = z * np.where(t < ramp, 0.5 - 0.5 * np.cos(np.pi * t / ramp), 1.0)   # one fade for all wheels
     return {f"z_w{i + 1}": z[i] for i in range(4)}
 
 
-def _check_times(t) -> np.ndarray:
+def _float(v) -> float:
+    """``float(v)``, or inf for an integer too large for a float."""
     try:
-        t = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise SignalError("t: expected an array of sample times in s") from None
+        return float(v)
+    except OverflowError:
+        return float("inf")
+
+
+def _check_times(t) -> np.ndarray:
+    t = real_array("t", t, error=SignalError, finite=False, nonempty=False, unit="s")
     if t.ndim != 1 or t.size < 3:
         raise SignalError(f"t: got shape {t.shape}; expected at least 3 sample times (1-D)")
     if not np.all(np.isfinite(t)):
@@ -268,7 +271,7 @@ def _samples(label: str, data, names) -> np.ndarray:
     except KeyError as exc:
         raise ParameterError(f"{label}: no samples for {exc.args[0]!r}; expected the same keys as "
                              f"wheel_inputs") from None
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise SignalError(f"{label}: expected arrays of numbers of equal length, one per input") from None
 
 
@@ -291,14 +294,12 @@ def simulate_system(sys: control.StateSpace, t, u, x0=None) -> np.ndarray:
     numpy.ndarray
         Outputs, shape (n_outputs, n).
     """
+    instance_of("sys", sys, control.StateSpace, "a control.StateSpace")
     t = _check_times(t)
     dt = np.diff(t)
     if np.any(dt <= 0) or np.ptp(dt) > 1e-9 * max(dt.mean(), 1e-300) * t.size:
         raise SignalError("t: expected increasing, equally spaced sample times")
-    try:
-        u = np.atleast_2d(np.asarray(u, dtype=float))
-    except (TypeError, ValueError):
-        raise SignalError("u: expected an array of input samples") from None
+    u = np.atleast_2d(real_array("u", u, error=SignalError, finite=False, nonempty=False))
     if u.shape != (sys.ninputs, t.size):
         raise SignalError(f"u: expected shape ({sys.ninputs}, {t.size}), got {u.shape}")
     if not np.all(np.isfinite(u)):

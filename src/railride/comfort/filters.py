@@ -25,7 +25,7 @@ import numpy as np
 
 from .._errors import WeightingError
 from .._lti import cascade_realization
-from .._validate import describe, real_array, real_number
+from .._validate import describe, real_array
 from .weighting_sets import WEIGHTING_PARAMETERS, SperlingParameters, WeightingParameters
 
 __all__ = [
@@ -309,10 +309,16 @@ def third_octave_frequencies(lo_hz: float = 0.1, hi_hz: float = 400.0, exact: bo
     numpy.ndarray
         Frequencies. [Hz]
     """
-    lo = real_number("lo_hz", lo_hz, "Hz", WeightingError, minimum=0, strict=True)
-    hi = real_number("hi_hz", hi_hz, "Hz", WeightingError, minimum=0, strict=True)
+    try:
+        lo, hi = float(lo_hz), float(hi_hz)
+    except OverflowError:
+        lo = hi = math.inf
+    except (TypeError, ValueError):
+        raise WeightingError(f"lo_hz, hi_hz: expected frequencies in Hz, got {describe(lo_hz)}, "
+                             f"{describe(hi_hz)}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo <= hi):
-        raise WeightingError(f"lo_hz, hi_hz: expected finite 0 < lo_hz <= hi_hz [Hz], got {lo_hz!r}, {hi_hz!r}")
+        raise WeightingError(f"lo_hz, hi_hz: expected finite 0 < lo_hz <= hi_hz [Hz], got {describe(lo_hz)}, "
+                             f"{describe(hi_hz)}")
     mantissas = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
     out_n, out_f = [], []
     for n in range(-30, 40):

@@ -45,6 +45,7 @@ import numpy as np
 
 from .._errors import TrackError
 from .._textio import parse_number, shorten
+from .._validate import real_number
 from ..vehicle.parameters import VehicleParameters
 
 __all__ = [
@@ -95,12 +96,7 @@ def speed_ms(speed_kmh) -> float:
     float
         Speed. [m/s]
     """
-    try:
-        v = float(speed_kmh)
-    except (TypeError, ValueError):
-        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {speed_kmh!r}") from None
-    if not math.isfinite(v) or v <= 0.0 or v > MAX_SPEED_KMH:
-        raise TrackError(f"speed_kmh: expected a finite speed > 0 and <= {MAX_SPEED_KMH:g} km/h, got {v:g}")
+    v = real_number("speed_kmh", speed_kmh, "km/h", TrackError, minimum=0, strict=True, maximum=MAX_SPEED_KMH)
     return v / 3.6
 
 
@@ -532,6 +528,8 @@ def track_spectrum(name: str, max_wavelength_m: float | None = None,
 def _check_wavelength(field_name, value) -> float:
     try:
         v = float(value)
+    except OverflowError:
+        v = math.inf
     except (TypeError, ValueError):
         v = math.nan
     if math.isnan(v) or v <= 0:
@@ -687,10 +685,8 @@ def random_profile(track, length_m: float, dx_m: float = 0.25, seed=None,
     TrackProfile
     """
     spec = load_track(track)
-    try:
-        L, dx = float(length_m), float(dx_m)
-    except (TypeError, ValueError):
-        raise TrackError(f"length_m, dx_m: expected numbers, got {length_m!r}, {dx_m!r}") from None
+    L = real_number("length_m", length_m, "m", TrackError, finite=False)
+    dx = real_number("dx_m", dx_m, "m", TrackError, finite=False)
     if not (math.isfinite(L) and math.isfinite(dx) and dx > 0 and L >= 4 * dx):
         raise TrackError(f"length_m, dx_m: expected finite dx > 0 and length >= 4 dx, got {L!r}, {dx!r}")
     if amplitudes not in ("gaussian", "deterministic"):
