@@ -15,7 +15,7 @@ import numpy as np
 
 from ._errors import ArgumentTypeError, ParameterError, SignalError
 
-__all__ = ["complex_array", "complex_number", "describe", "finite_signal", "instance_of", "integer", "path_like", "positive_float",
+__all__ = ["complex_array", "complex_number", "describe", "finite_signal", "instance_of", "integer", "is_finite", "path_like", "positive_float",
            "real_array", "real_number", "sampling_rate", "text"]
 
 #: Longest shown value in a message [characters].
@@ -48,6 +48,29 @@ def describe(value, limit: int = _SHOWN) -> str:
     except Exception:  # noqa: BLE001 - a broken __repr__ must not hide the real message
         s = f"<{type(value).__name__}>"
     return s if len(s) <= limit else f"{s[:limit]}... ({len(s)} characters)"
+
+
+def is_finite(value) -> bool:
+    """``math.isfinite`` that is False (not ``OverflowError``) for an integer beyond float range.
+
+    Parameters
+    ----------
+    value : int or float
+        A real number.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> is_finite(10**400)
+    False
+    """
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def _is_complex(value) -> bool:

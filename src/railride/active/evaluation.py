@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import control
 import numpy as np
 from .._errors import ControllerError
+from .._validate import instance_of, real_number
 from .problem import ControllerDesign, DEFLECTION_SCALE_M, DesignProblem, FORCE_SCALE_N, evaluation_outputs
 
 __all__ = ['track_cost', 'RIDE_OUTPUTS', 'FLOOR_OUTPUTS', 'ActiveEvaluation', 'ActuatorForces', 'evaluate_controller', 'GOAL_REDUCTION_PERCENT', 'comfort_goal']
@@ -39,6 +40,8 @@ def track_cost(problem: DesignProblem, design: ControllerDesign, track: str, spe
         ``performance`` (output -> weighted term), ``deflection``, ``force``
         (element -> term) and ``total``. [-]
     """
+    instance_of("problem", problem, DesignProblem, "a DesignProblem (design_problem)")
+    instance_of("design", design, ControllerDesign, "a ControllerDesign (design_controller)")
     from ..analysis.random_response import _SharedTrackRMS
 
     if design.plant is not problem.plant:
@@ -231,6 +234,7 @@ def evaluate_controller(design: ControllerDesign, track: str, speed_kmh: float, 
     ControllerError
         For an output name that is not one of those above.
     """
+    instance_of("design", design, ControllerDesign, "a ControllerDesign (design_controller)")
     from ..comfort.indices import sperling_wz
     from ..analysis.random_response import _SharedTrackRMS
 
@@ -293,6 +297,10 @@ def comfort_goal(active: ActiveEvaluation, passive: ActiveEvaluation, max_force_
         ``change_percent`` [%], ``max_force_rms_n`` [N],
         ``force_within_budget`` and ``met`` (bool).
     """
+    instance_of("active", active, ActiveEvaluation, "an ActiveEvaluation (evaluate_controller)")
+    instance_of("passive", passive, ActiveEvaluation, "an ActiveEvaluation (evaluate_controller)")
+    max_force_rms = real_number("max_force_rms", max_force_rms, "N", ControllerError, minimum=0, strict=True)
+    reduction_percent = real_number("reduction_percent", reduction_percent, "%", ControllerError)
     if output not in RIDE_OUTPUTS:
         raise ControllerError(f"output: expected one of {', '.join(RIDE_OUTPUTS)}, got {output!r}")
     if (active.layout, active.track, active.speed_kmh) != (passive.layout, passive.track, passive.speed_kmh):

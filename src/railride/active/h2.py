@@ -6,6 +6,7 @@ import warnings
 import numpy as np
 import scipy.linalg
 from .._errors import OptimizationError
+from .._validate import instance_of
 from .plants import ActuatedPlant
 from .problem import ControllerDesign, _as_matrix, _state_feedback_loop, design_problem
 from .lqr import lqr_gain
@@ -77,6 +78,11 @@ def h2_lmi_gain(A, B, C_z, D_zu, B_w=None, solver: str = "CLARABEL", scale: bool
     Cz = _as_matrix("C_z", C_z)
     Dz = _as_matrix("D_zu", D_zu)
     n, m = B.shape
+    if A.shape != (n, n) or Cz.shape[1] != n or Dz.shape != (Cz.shape[0], m):
+        raise OptimizationError(f"A, B, C_z, D_zu: got shapes {A.shape}, {B.shape}, {Cz.shape}, {Dz.shape}; "
+                                f"expected (n, n), (n, m), (p, n) and (p, m)")
+    if B_w is not None and _as_matrix("B_w", B_w).shape[0] != n:
+        raise OptimizationError(f"B_w: got shape {_as_matrix('B_w', B_w).shape}; expected {n} rows")
     if scale:
         _, (sc, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
     else:
@@ -157,6 +163,7 @@ def h2_lmi_design(plant: ActuatedPlant, rho: float = 1.0, performance=None,
     ControllerError
         For bad weights or a problem the solver does not solve.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     prob = design_problem(plant, performance, weighting, rho, deflection_weight)
     K, obj, Bw = h2_lmi_gain(prob.A, prob.B, prob.C_z, prob.D_zu, solver=solver)
     Q, R, N = prob.weights

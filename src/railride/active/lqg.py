@@ -8,6 +8,7 @@ import control
 import numpy as np
 import scipy.linalg
 from .._errors import ControllerError
+from .._validate import instance_of, is_finite
 from ..vehicle.suspension import TRACK_INPUTS
 from .plants import ActuatedPlant
 from .problem import ControllerDesign, _siso_track_filter, _with_track_states, evaluation_outputs
@@ -75,13 +76,14 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
         ``y = C x + D F``) and ``noise_input`` (closed-loop input matrix of
         the sensor noise).
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if measurements is None:
         measurements = list(DEFAULT_MEASUREMENTS)
     measurements = list(measurements)
     if not measurements:
         raise ControllerError("measurements: expected at least one measured output, got none")
     for name, v in (("accelerometer_noise", accelerometer_noise), ("deflection_noise", deflection_noise)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+        if not (isinstance(v, (int, float)) and is_finite(v) and v > 0):
             raise ControllerError(f"{name}: expected a noise density > 0, got {v!r}")
     tf = _siso_track_filter(track_filter)
     lq = lqr_design(plant, rho, performance, weighting, deflection_weight)
@@ -148,6 +150,7 @@ def sensor_noise_rms(design: ControllerDesign) -> dict[str, float]:
     ControllerError
         For a design that is not LQG.
     """
+    instance_of("design", design, ControllerDesign, "a ControllerDesign (design_controller)")
     if design.controller != "lqg":
         raise ControllerError(f"controller {design.controller!r}: sensor noise is defined for 'lqg' only")
     cl = design.closed_loop

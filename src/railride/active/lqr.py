@@ -8,6 +8,7 @@ import control
 import numpy as np
 import scipy.linalg
 from .._errors import ControllerError
+from .._validate import instance_of, is_finite
 from .._lti import pbh_marginal_mode
 from ..vehicle.suspension import TRACK_INPUTS
 from .plants import ActuatedPlant
@@ -127,6 +128,7 @@ def resolve_cost(plant: ActuatedPlant, cost=None, performance=None, weighting=_U
         For an unknown cost, or a named cost together with ``performance``
         or ``weighting``.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     explicit = performance is not None or weighting is not _UNSET
     if cost is not None and explicit:
         raise ControllerError(f"cost: {cost!r} names the performance outputs and weighting; expected "
@@ -177,6 +179,7 @@ def lqr_design(plant: ActuatedPlant, rho: float = 1.0, performance=None,
         For bad weights, an unknown cost or feedback, or an unstabilizable /
         undetectable problem.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if feedback not in FEEDBACK_STATES:
         raise ControllerError(f"feedback: expected one of {', '.join(FEEDBACK_STATES)}, got {feedback!r}")
     name, performance, weighting = resolve_cost(plant, cost, performance, weighting)
@@ -264,7 +267,8 @@ def lqr_track_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho
         For a bad filter or bandwidth, bad weights, or an unstabilizable /
         undetectable problem.
     """
-    if not (isinstance(velocity_bandwidth_hz, (int, float)) and math.isfinite(velocity_bandwidth_hz)
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
+    if not (isinstance(velocity_bandwidth_hz, (int, float)) and is_finite(velocity_bandwidth_hz)
             and velocity_bandwidth_hz > 0):
         raise ControllerError(f"velocity_bandwidth_hz: expected a bandwidth > 0 [Hz], got "
                               f"{velocity_bandwidth_hz!r}")
@@ -328,6 +332,7 @@ def lqr_cost(problem: DesignProblem, gain) -> float:
     float
         The cost, ``inf`` for a gain that does not stabilize. [-]
     """
+    instance_of("problem", problem, DesignProblem, "a DesignProblem (design_problem)")
     K = _as_matrix("gain", gain)
     m, nd = problem.B.shape[1], problem.A.shape[0]
     if K.shape == (m, problem.plant.nstates) and nd != K.shape[1]:

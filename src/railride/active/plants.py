@@ -40,6 +40,7 @@ import scipy.linalg
 
 from .._errors import ControllerError, ModelError
 from .._lti import marginal_split, reachable_basis
+from .._validate import real_array
 from ..vehicle.model import FLOOR_POINTS, HalfVehicle
 from ..vehicle.suspension import DOFS, TRACK_INPUTS
 
@@ -285,7 +286,11 @@ def remove_unreachable_marginal_modes(A, B, C):
     reduced : bool
         Whether the coordinates changed (then the states are modal).
     """
-    A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
+    A, B, C = (np.atleast_2d(real_array(n, M, error=ControllerError)) for n, M in (("A", A), ("B", B), ("C", C)))
+    n = A.shape[0]
+    if A.ndim != 2 or A.shape != (n, n) or B.ndim != 2 or B.shape[0] != n or C.ndim != 2 or C.shape[1] != n:
+        raise ControllerError(f"A, B, C: got shapes {A.shape}, {B.shape}, {C.shape}; expected (n, n), (n, m) "
+                              f"and (p, n)")
     tol = 1e-9 * max(1.0, np.linalg.norm(A, 1))
     m, L, R = marginal_split(A, tol)
     if m == 0:

@@ -9,6 +9,7 @@ import control
 import numpy as np
 import scipy.linalg
 from .._errors import ControllerError
+from .._validate import describe, instance_of, is_finite, real_array
 from .._lti import tf_realization
 from ..vehicle.suspension import TRACK_INPUTS
 from .plants import ActuatedPlant
@@ -26,14 +27,13 @@ DEFLECTION_SCALE_M = 0.01
 
 # --------------------------------------------------------------- utilities
 def _as_matrix(name, value, shape=None):
-    try:
-        arr = np.atleast_2d(np.asarray(value, dtype=float))
-    except (TypeError, ValueError):
-        raise ControllerError(f"{name}: expected a real matrix, got {value!r}") from None
+    arr = np.atleast_2d(real_array(name, value, error=ControllerError, finite=False, nonempty=False))
+    if arr.ndim != 2 or arr.size == 0:
+        raise ControllerError(f"{name}: expected a non-empty real matrix, got shape {arr.shape}")
     if shape is not None and arr.shape != shape:
         raise ControllerError(f"{name}: expected shape {shape}, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ControllerError(f"{name}: expected finite entries, got {arr!r}")
+        raise ControllerError(f"{name}: expected finite entries, got {describe(arr)}")
     return arr
 
 
@@ -73,6 +73,7 @@ def default_performance(plant: ActuatedPlant) -> dict[str, float]:
     dict
         Output name -> weight. [1/(unit)^2]
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if plant.layout == "secondary-vertical":
         return {"z_front_ddot": 1.0, "z_centre_ddot": 1.0, "z_rear_ddot": 1.0}
     return {"theta_c_ddot": plant.model.params.l_c ** 2}
@@ -130,6 +131,7 @@ def cost_performance(plant: ActuatedPlant, cost: str = DEFAULT_COST) -> tuple[di
     ControllerError
         For an unknown cost.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if cost not in COSTS:
         raise ControllerError(f"cost: expected one of {', '.join(COSTS)}, got {cost!r}")
     if cost == "sperling-weighted":
@@ -161,6 +163,7 @@ def physical_state_shift(plant: ActuatedPlant) -> np.ndarray:
         ``S``, shape ``(plant.nstates, 4)``. [1/s for velocity states, 0 for
         displacements]
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     from ..vehicle.suspension import DOFS
 
     Cs, Dws, _ = plant.output_matrices(list(DOFS) + [f"{d}_dot" for d in DOFS])
@@ -282,6 +285,7 @@ def design_problem(plant: ActuatedPlant, performance=None, weighting="sperling-v
     ControllerError
         For a negative or non-finite weight, ``rho <= 0`` or an unknown output.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if not isinstance(plant, ActuatedPlant):
         raise ControllerError(f"plant: expected an ActuatedPlant, got {type(plant).__name__}")
     if performance is None:
@@ -289,13 +293,13 @@ def design_problem(plant: ActuatedPlant, performance=None, weighting="sperling-v
     if not isinstance(performance, dict) or not performance:
         raise ControllerError(f"performance: expected a non-empty dict output -> weight, got {performance!r}")
     for o, w in performance.items():
-        if not (isinstance(w, (int, float)) and math.isfinite(w) and w >= 0):
+        if not (isinstance(w, (int, float)) and is_finite(w) and w >= 0):
             raise ControllerError(f"performance weight of {o!r}: expected a finite number >= 0 "
                                   f"(positive semidefinite cost), got {w!r}")
-    if not (isinstance(rho, (int, float)) and math.isfinite(rho) and rho > 0):
+    if not (isinstance(rho, (int, float)) and is_finite(rho) and rho > 0):
         raise ControllerError(f"rho: expected a finite number > 0 (positive definite force "
                               f"weight), got {rho!r}")
-    if not (isinstance(deflection_weight, (int, float)) and math.isfinite(deflection_weight)
+    if not (isinstance(deflection_weight, (int, float)) and is_finite(deflection_weight)
             and deflection_weight >= 0):
         raise ControllerError(f"deflection_weight: expected a finite number >= 0, got {deflection_weight!r}")
     names = list(performance)
@@ -334,6 +338,7 @@ def evaluation_outputs(plant: ActuatedPlant) -> list[str]:
     -------
     list of str
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     ride = ["z_front_ddot", "z_centre_ddot", "z_rear_ddot", "z_c_ddot", "theta_c_ddot",
             "z_c_dot", "theta_c_dot"]
     defl = [o for o in plant.outputs if o.startswith("deflection_")]
@@ -424,6 +429,7 @@ def passive_design(plant: ActuatedPlant) -> ControllerDesign:
     -------
     ControllerDesign
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     K = np.zeros((plant.B_u.shape[1], plant.nstates))
     return ControllerDesign("passive", plant, _state_feedback_loop(plant, None, K, "passive"), K)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import numpy as np
 from .._errors import ControllerError
+from .._validate import instance_of, is_finite
 from .plants import ActuatedPlant
 from .problem import ControllerDesign, _state_feedback_loop
 
@@ -35,11 +36,12 @@ def skyhook_design(plant: ActuatedPlant, c_sky: float) -> ControllerDesign:
     ControllerError
         For another layout or a bad ``c_sky``.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if plant.layout != "secondary-vertical":
         raise ControllerError(
             f"controller 'skyhook': defined for the 'secondary-vertical' layout only (vertical "
             f"body velocity at the pivots); got layout {plant.layout!r}")
-    if not (isinstance(c_sky, (int, float)) and math.isfinite(c_sky) and c_sky >= 0):
+    if not (isinstance(c_sky, (int, float)) and is_finite(c_sky) and c_sky >= 0):
         raise ControllerError(f"c_sky: expected a finite number >= 0 [N s/m], got {c_sky!r}")
     lc = plant.model.params.l_c
     Cv, Dvw, Dvu = plant.output_matrices(["z_c_dot", "theta_c_dot"])

@@ -41,6 +41,7 @@ Track colour
 from __future__ import annotations
 import math
 from .._errors import ControllerError, OptimizationError
+from .._validate import instance_of, is_finite
 from .plants import ActuatedPlant
 from .problem import ControllerDesign, passive_design
 from .lqr import _UNSET, lqr_design, lqr_track_design, resolve_cost
@@ -151,12 +152,13 @@ def design_controller(plant: ActuatedPlant, controller: str, track: str, speed_k
         For an unknown controller, a bad budget, or a budget that even the
         lightest control in range exceeds.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if controller == "passive":
         return passive_design(plant)
     if controller not in CONTROLLERS:
         raise ControllerError(f"controller: unknown {controller!r}; expected one of "
                               f"{', '.join(CONTROLLERS + ('passive',))}")
-    if not (isinstance(max_force_rms, (int, float)) and math.isfinite(max_force_rms) and max_force_rms > 0):
+    if not (isinstance(max_force_rms, (int, float)) and is_finite(max_force_rms) and max_force_rms > 0):
         raise ControllerError(f"max_force_rms: expected a force RMS > 0 [N], got {max_force_rms!r}")
 
     def force(make):

@@ -45,7 +45,7 @@ import numpy as np
 
 from .._errors import TrackError
 from .._textio import parse_number, shorten
-from .._validate import real_number
+from .._validate import is_finite, real_number
 from ..vehicle.parameters import VehicleParameters
 
 __all__ = [
@@ -314,7 +314,7 @@ class TrackSpectrum:
                            name=self.name if self.is_rational else f"{self.name}~")
         lam = max_wavelength_m if max_wavelength_m is not None else (
             self.max_wavelength_m if math.isfinite(self.max_wavelength_m) else FRA_DEFAULT_MAX_WAVELENGTH_M)
-        if not (isinstance(lam, (int, float)) and math.isfinite(lam) and lam > 0):
+        if not (isinstance(lam, (int, float)) and is_finite(lam) and lam > 0):
             raise TrackError(f"max_wavelength_m: expected a finite wavelength > 0 m, got {lam!r}")
         return replace(self, a=2 * math.pi / lam, min_wavenumber=0.0, max_wavenumber=math.inf,
                        name=f"{self.name}~{lam:g}m",
