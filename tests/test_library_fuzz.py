@@ -205,6 +205,11 @@ KEYWORD_EXCLUDED = {
 }
 
 
+#: Parameters that name a file: "x" is a valid file name there (the call would
+#: do its full work and write ./x), so the string is not a hostile value for them.
+PATH_PARAMETERS = {"out_path", "path", "directory"}
+
+
 def _arg_sets(obj, name):
     """(label, args, kwargs) of every hostile call of one callable."""
     try:
@@ -218,6 +223,8 @@ def _arg_sets(obj, name):
     cases = []
     for slot, p in enumerate(req):
         for v in HOSTILE:
+            if v == "x" and p.name in PATH_PARAMETERS:
+                continue
             args = [v if i == slot else (valid[q.name]() if q.name in valid else v)
                     for i, q in enumerate(req)]
             cases.append((f"{p.name}={v!r:.20}", args, {}))

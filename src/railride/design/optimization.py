@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._errors import OptimizationError, ParameterError
+from .._validate import describe, instance_of, real_array
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
 from ..analysis.affine import COEFFICIENTS, AffineHalfVehicle, coefficient_weights, stage_coefficients
@@ -142,14 +143,14 @@ def parse_bounds(bounds, variables: str = "stage") -> np.ndarray:
             raise OptimizationError(
                 f"bounds: expected LO:HI or one LO:HI per variable, comma-separated, got {bounds!r}") from None
         bounds = parsed
-    b = np.asarray(bounds, dtype=float)
+    b = real_array("bounds", bounds, error=OptimizationError, finite=False, nonempty=False)
     if b.shape == (2,):
         b = np.tile(b, (len(names), 1))
     if b.shape == (1, 2):
         b = np.tile(b[0], (len(names), 1))
     if b.shape != (len(names), 2):
         raise OptimizationError(
-            f"bounds: expected one LO:HI or {len(names)} ({', '.join(names)}), got {len(b)}")
+            f"bounds: expected one LO:HI or {len(names)} ({', '.join(names)}), got shape {b.shape}")
     for n, (lo, hi) in zip(names, b):
         if not (math.isfinite(lo) and math.isfinite(hi)):
             raise OptimizationError(f"bounds {n}: expected finite LO:HI, got {lo:g}:{hi:g}")
@@ -186,6 +187,9 @@ def parse_constraints(constraints) -> dict[str, float]:
         return {}
     if isinstance(constraints, dict):
         items = list(constraints.items())
+    elif isinstance(constraints, str) or not hasattr(constraints, "__iter__"):
+        raise OptimizationError(f"constraints: expected a dict NAME -> LIMIT or a list of 'NAME=LIMIT', got "
+                                f"{type(constraints).__name__} {describe(constraints)}")
     else:
         items = []
         for text in constraints:
@@ -202,6 +206,8 @@ def parse_constraints(constraints) -> dict[str, float]:
         m = _measure(name, "constraint")
         try:
             limit = float(limit)
+        except OverflowError:
+            limit = math.inf
         except (TypeError, ValueError):
             raise OptimizationError(f"constraint {name!r}: expected a number as limit, got {limit!r}") from None
         if not (math.isfinite(limit) and limit > 0):
@@ -557,6 +563,7 @@ def grid_search(problem: DamperProblem, points: int = 41, executor=None, progres
     progress : callable, optional
         Called with the designs finished after each chunk.
     """
+    instance_of("problem", problem, DamperProblem, "a DamperProblem")
     if not (isinstance(points, (int, np.integer)) and points >= 2):
         raise OptimizationError(f"grid points: expected an integer >= 2 per variable, got {points!r}")
     axes = [np.linspace(lo, hi, points) for lo, hi in problem.bounds]

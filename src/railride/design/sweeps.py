@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import numpy as np
 from .._errors import ParameterError
+from .._validate import real_array
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
@@ -159,7 +160,7 @@ class SweepResult:
 
 
 def _check_axis(name, values):
-    v = np.atleast_1d(np.asarray(values, dtype=float))
+    v = np.atleast_1d(real_array(name, values, finite=False, nonempty=False))
     if v.ndim != 1 or v.size == 0:
         raise ParameterError(f"{name}: expected a non-empty 1-D array of weights, got shape {v.shape}")
     _check_weights(name, v)

@@ -27,6 +27,7 @@ import numpy as np
 
 from .._errors import ParameterError
 from .._lti import sine_steady_state
+from .._validate import describe, instance_of, real_number
 from .equation_audit import PAPER_VALUES
 from ..comfort.indices import ride_index
 from ..vehicle.model import HalfVehicle
@@ -110,8 +111,11 @@ def sine_design(params: VehicleParameters, primary: float, secondary: float, for
     time_domain : bool
         Also simulate from rest.
     """
-    if wheel not in WHEEL_INPUTS:
-        raise ParameterError(f"wheel: expected one of {', '.join(WHEEL_INPUTS)}, got {wheel!r}")
+    instance_of("params", params, VehicleParameters)
+    if not isinstance(wheel, str) or wheel not in WHEEL_INPUTS:
+        raise ParameterError(f"wheel: expected one of {', '.join(WHEEL_INPUTS)}, got {describe(wheel)}")
+    frequency_hz = real_number("frequency_hz", frequency_hz, "Hz", minimum=0, strict=True)
+    amplitude = real_number("amplitude", amplitude, "m", minimum=0)
     model = HalfVehicle(params.scaled(primary=primary, secondary=secondary), formulation)
     fr = model.frequency_response([frequency_hz], [wheel], list(ACCELERATION_OUTPUTS))
     amp = {o: float(sine_steady_state(fr(o, wheel)[0], amplitude)[0]) for o in ACCELERATION_OUTPUTS}

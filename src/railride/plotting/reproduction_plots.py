@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.time_simulation import ACCELERATION_OUTPUTS
+from .._validate import instance_of, path_like, text
+from ..paper.reproduction import Reproduction
 
 __all__ = ["plot_time_history", "plot_ride_index_over_time", "write_reproduction_figures", "PAPER_FIGURE_OF"]
 
@@ -42,6 +44,8 @@ def plot_time_history(reproduction, output: str, ax=None):
     list of matplotlib.lines.Line2D
         The lines drawn.
     """
+    instance_of("reproduction", reproduction, Reproduction, "a Reproduction (railride.reproduce)")
+    text("output", output, what="an output name")
     import matplotlib.pyplot as plt
 
     if ax is None:
@@ -84,6 +88,7 @@ def plot_ride_index_over_time(reproduction, ax=None):
     list of matplotlib.lines.Line2D
         The lines drawn (running index and steady-state level per case).
     """
+    instance_of("reproduction", reproduction, Reproduction, "a Reproduction (railride.reproduce)")
     import matplotlib.pyplot as plt
 
     from ..comfort.indices import ride_index
@@ -126,6 +131,9 @@ def write_reproduction_figures(reproduction, directory, fmt: str = "png") -> lis
         ``sine_<output>.<fmt>`` for the nine accelerations, then
         ``sine_ride_index.<fmt>``.
     """
+    instance_of("reproduction", reproduction, Reproduction, "a Reproduction (railride.reproduce)")
+    path_like("directory", directory)
+    text("fmt", fmt, what="a format (png, pdf, svg)")
     import matplotlib.pyplot as plt
 
     directory = Path(directory)

@@ -11,6 +11,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._errors import ArgumentTypeError
+from .._validate import describe, instance_of, path_like
+
+
+def _results(name, values, cls, what):
+    """Refuse anything but a non-empty list or tuple of ``cls`` results."""
+    if not isinstance(values, (list, tuple)) or not values:
+        raise ArgumentTypeError(f"{name}: expected a non-empty list of {what}, got {type(values).__name__} "
+                                f"{describe(values)}")
+    for i, v in enumerate(values):
+        instance_of(f"{name}[{i}]", v, cls, what)
+
 
 def _plt():
     """pyplot, imported on first use (the library never picks a backend)."""
@@ -66,8 +78,10 @@ def plot_bode(responses, axes=None, mark_modes: bool = True) -> dict:
         ``figure``, ``axes`` (magnitude, phase), ``lines`` (one pair per
         response), ``mode_lines``.
     """
+    from ..analysis.frequency_response import Transmissibility
     from ..vehicle.signal_labels import signal_label
 
+    _results("responses", responses, Transmissibility, "Transmissibility (railride.transmissibility)")
     if axes is None:
         fig, axes = _plt().subplots(2, 1, sharex=True, figsize=(8, 6.5))
     ax_m, ax_p = axes
@@ -118,8 +132,11 @@ def plot_psd(psds, ax=None, weighted: bool = True, unweighted: bool = True) -> l
     -------
     list of Line2D
     """
+    from ..analysis.random_response import OutputPSD
     from ..vehicle.signal_labels import signal_label
     from .study_plots import PSD_DECADES
+
+    _results("psds", psds, OutputPSD, "OutputPSD (railride.output_psd)")
 
     ax = ax if ax is not None else _plt().subplots(figsize=(8, 5))[1]
     lines, top = [], 0.0
@@ -175,8 +192,11 @@ def plot_speed_sweep(sweeps, ax=None, quantity: str = "rms") -> list:
         from .._errors import ParameterError
 
         raise ParameterError(f"quantity: expected 'rms' or 'ride_index', got {quantity!r}")
+    from ..analysis.random_response import SpeedSweep
     from ..comfort.naming import comfort_indices, index_label
     from ..vehicle.signal_labels import signal_label
+
+    _results("sweeps", sweeps, SpeedSweep, "SpeedSweep (railride.speed_sweep)")
 
     ax = ax if ax is not None else _plt().subplots(figsize=(8, 5))[1]
     lines = []
@@ -209,6 +229,10 @@ def save_figure(fig, path) -> None:
     path : str or pathlib.Path
         File name; its suffix gives the format.
     """
+    from matplotlib.figure import Figure
+
+    instance_of("fig", fig, Figure, "a matplotlib Figure")
+    path_like("path", path)
     try:
         fig.savefig(path, dpi=150, bbox_inches="tight",
                     format=str(path).rsplit(".", 1)[-1].lower() if "." in str(path) else None)

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._errors import ArgumentTypeError, ParameterError
+from .._validate import describe, instance_of, real_array, real_number, text
 from ..vehicle.signal_labels import signal_label, weighting_label
 
 __all__ = ["design_styles", "plot_design_psd", "plot_design_transmissibility", "plot_design_speed",
@@ -45,12 +47,26 @@ def design_styles(names) -> dict:
         Colours repeat only after ten designs, and then with another line
         style, so no two designs share a style.
     """
+    if isinstance(names, (str, bytes)) or not hasattr(names, "__iter__"):
+        raise ArgumentTypeError(f"names: expected a list of design names, got {type(names).__name__} {describe(names)}")
     out = {}
     for i, n in enumerate(names):
         out[n] = {"color": _COLOURS[i % len(_COLOURS)],
                   "linestyle": _LINESTYLES[(i // len(_COLOURS) + i) % len(_LINESTYLES)],
                   "marker": _MARKERS[i % len(_MARKERS)]}
     return out
+
+
+def _per_design(name, values, styles):
+    """Refuse anything but a non-empty dict whose designs all have a style."""
+    instance_of(name, values, dict, "a dict design -> result")
+    instance_of("styles", styles, dict, "a dict design -> style (design_styles)")
+    if not values:
+        raise ParameterError(f"{name}: expected at least one design, got an empty dict")
+    missing = [k for k in values if k not in styles]
+    if missing:
+        raise ParameterError(f"styles: no style for design {describe(missing[0])}; expected one per design "
+                             f"(design_styles)")
 
 
 def _title(ax, text):
@@ -81,6 +97,7 @@ def plot_design_psd(psds: dict, styles: dict, ax=None):
     -------
     list of Line2D
     """
+    _per_design("psds", psds, styles)
     ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.6))[1]
     lines, top = [], 0.0
     for name, p in psds.items():
@@ -121,6 +138,8 @@ def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=
     -------
     list of Line2D
     """
+    _per_design("responses", responses, styles)
+    instance_of("peaks", peaks, dict, "a dict design -> resonance peaks")
     ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.6))[1]
     lines = []
     for name, r in responses.items():
@@ -159,6 +178,9 @@ def plot_design_speed(sweeps: dict, styles: dict, index_key: str | None, ax=None
     -------
     list of Line2D
     """
+    _per_design("sweeps", sweeps, styles)
+    if index_key is not None:
+        text("index_key", index_key)
     ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.4))[1]
     lines = []
     for name, s in sweeps.items():
@@ -207,6 +229,18 @@ def plot_weight_map(primary, secondary, values, optimum: dict | None, significan
         ``{"contour", "span_pct", "levels"}``; ``span_pct`` is
         ``100 (max / min - 1)`` over the map.
     """
+    primary = real_array("primary", primary, ndim=1, finite=False)
+    secondary = real_array("secondary", secondary, ndim=1, finite=False)
+    values = real_array("values", values, ndim=2, finite=False)
+    if values.shape != (primary.size, secondary.size) or not np.any(np.isfinite(values)):
+        raise ParameterError(f"values: got shape {values.shape}; expected ({primary.size}, {secondary.size}) with "
+                             f"at least one finite value")
+    if optimum is not None:
+        instance_of("optimum", optimum, dict, "a dict with primary and secondary, or None")
+        if not {"primary", "secondary"} <= set(optimum):
+            raise ParameterError(f"optimum: expected the keys primary and secondary, got {describe(optimum)}")
+    significance_pct = real_number("significance_pct", significance_pct, "%", minimum=0, strict=True)
+    text("label", label, what="a label")
     ax = ax if ax is not None else _plt().subplots(figsize=(5, 4))[1]
     v = np.asarray(values, dtype=float)
     ok = np.isfinite(v)
@@ -256,6 +290,7 @@ def plot_floor_profile(results: dict, styles: dict, ax=None):
     -------
     list of Line2D
     """
+    _per_design("results", results, styles)
     ax = ax if ax is not None else _plt().subplots(figsize=(7, 3.4))[1]
     lines = []
     for name, r in results.items():

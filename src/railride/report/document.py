@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import ParameterError
+from .._validate import instance_of, path_like
 from ..vehicle.parameters import PARAMETER_INFO, VehicleParameters
 
 __all__ = ["build_report", "REPORT_SECTIONS", "ReportContext"]
@@ -687,7 +688,9 @@ def build_report(out_path, params: VehicleParameters | None = None, vehicle_name
     from reportlab.platypus import PageBreak, Paragraph
     from reportlab.platypus.tableofcontents import TableOfContents
 
+    path_like("out_path", out_path)
     params = params or VehicleParameters()
+    instance_of("params", params, VehicleParameters)
     sections = list(REPORT_SECTIONS if sections is None else sections)
     unknown = [s for s in sections if s not in REPORT_SECTIONS]
     if unknown or not sections:

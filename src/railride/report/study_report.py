@@ -13,6 +13,7 @@ import platform
 
 import numpy as np
 
+from .._validate import instance_of, path_like
 from ..vehicle.parameters import PARAMETER_INFO
 from ..vehicle.signal_labels import signal_label, weighting_label
 from .document import ReportContext, _esc, _f, _figure, _heading, _p, _styles, _table, _write_pdf
@@ -407,6 +408,9 @@ def study_story(res, sections=None, progress=None) -> tuple[list, ReportContext,
         flowables after the contents, the shared context, and the sections
         included.
     """
+    from ..study.evaluation import StudyResult
+
+    instance_of("res", res, StudyResult, "a StudyResult (evaluate_study)")
     s = res.study
     avail = [x for x in STUDY_SECTIONS
              if not (x == "optimization" and res.optimization is None)
@@ -461,7 +465,10 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
 
     from .._errors import ParameterError
     from ..study.evaluation import StudyResult, evaluate_study
+    from ..study.spec import Study
 
+    instance_of("study", study, (Study, StudyResult), "a Study (load_study) or a StudyResult (evaluate_study)")
+    path_like("out_path", out_path)
     if sections is not None:
         unknown = [x for x in sections if x not in STUDY_SECTIONS]
         if unknown or not sections:

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._errors import ControllerError
+from .._validate import instance_of
 from .spec import Study
 
 __all__ = ["ComfortValue", "DesignComparison", "ActiveResult", "FlexibilityResult", "StudyResult", "evaluate_study",
@@ -383,6 +384,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     -------
     StudyResult
     """
+    instance_of("study", study, Study, "a Study (load_study)")
     from ..analysis.random_response import ride_metric, speed_sweep
     from ..comfort.naming import comfort_indices
     from ..vehicle.model import HalfVehicle

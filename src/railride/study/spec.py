@@ -53,7 +53,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._errors import ParameterError
+from .._errors import ArgumentTypeError, ParameterError
+from .._validate import describe, instance_of, path_like
 from ..vehicle.parameters import PARAMETER_INFO, WEIGHT_NAMES, VehicleParameters
 
 __all__ = ["Design", "Case", "OptimizationSpec", "ActiveSpec", "Study", "load_study", "study_from_dict",
@@ -325,6 +326,15 @@ class Study:
     formulation: str = "lagrange"
 
     def __post_init__(self):
+        instance_of("title", self.title, str, "a title (a string)")
+        instance_of("vehicle", self.vehicle, VehicleParameters)
+        instance_of("vehicle_source", self.vehicle_source, str, "a string")
+        if isinstance(self.designs, (str, bytes)) or not isinstance(self.designs, (list, tuple)):
+            raise ArgumentTypeError(f"designs: expected a list of Design, got {type(self.designs).__name__} "
+                                    f"{describe(self.designs)}")
+        for i, d in enumerate(self.designs):
+            instance_of(f"designs[{i}]", d, Design)
+        instance_of("case", self.case, Case)
         if not self.designs:
             raise ParameterError("design: expected at least one [[design]] table")
         names = [d.name for d in self.designs]
@@ -542,7 +552,7 @@ def load_study(path) -> Study:
         For an unreadable file, invalid TOML, or any invalid entry (the
         message names the file and the key).
     """
-    path = Path(path)
+    path = Path(path_like("path", path))
     try:
         raw = path.read_bytes()
     except OSError as exc:
