@@ -42,6 +42,7 @@ def files(tmp_path):
     put("latin.csv", "t,z\xe9\n0,1\n0.01,1\n0.02,1\n".encode("latin-1"))
     put("under.csv", "t,z\n0,1_000\n0.01,2\n0.02,3\n")
     put("long.csv", "t,z\n0," + "7" * 100_000 + "q\n0.01,2\n0.02,3\n")
+    put("nt.csv", "z\n1\n2\n3\n4\n")
     put("old.png", b"old")
     (tmp_path / "adir.png").mkdir()
     d["adir.png"] = str(tmp_path / "adir.png")
@@ -84,6 +85,12 @@ CASES = [
     (["model", "--save", "/no/such/dir/v.toml"], "does not exist"),
     (["report", "--out", "/no/such/dir/r.pdf"], "does not exist"),
     (["ride", "--track", "erri-low", "--output", "theta_c_ddot", "--speed", "0"], "--speed"),
+    # a sample count beyond the limit is written in 3 digits, not as a 300-digit integer
+    (["simulate", "--csv", "{dir}/o.csv", "--fs", "1e300"], "gives 2e+301 samples; expected at most 2000000"),
+    (["reproduce", "--amplitude", "1e308"], "--amplitude: 1e+308 m at 1 Hz gives a wheel velocity"),
+    (["reproduce", "--frequency", "1e-300"], "--frequency: the dynamic stiffness is singular at one of the "
+                                             "frequencies (the lowest is 1e-300 Hz"),
+    (["evaluate", "{nt.csv}", "--fs", "0"], "--fs: got 0.0; expected a finite sampling rate > 0"),
 ]
 
 

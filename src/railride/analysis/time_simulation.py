@@ -19,7 +19,7 @@ import control
 import numpy as np
 
 from .._errors import ParameterError, SignalError
-from .._validate import describe, instance_of, real_array, real_number
+from .._validate import describe, instance_of, is_finite, real_array, real_number
 from ..vehicle.model import HalfVehicle
 from ..vehicle.suspension import DOFS, WHEEL_INPUTS
 
@@ -146,6 +146,11 @@ def time_vector(duration_s: float, fs_hz: float) -> np.ndarray:
     for name, v in (("duration_s", duration_s), ("fs_hz", fs_hz)):
         if not (isinstance(v, (int, float)) and np.isfinite(_float(v)) and v > 0):
             raise ParameterError(f"{name}: expected a finite value > 0, got {describe(v)}")
+    count = float(duration_s) * float(fs_hz) + 1.0
+    if not count <= MAX_SAMPLES:
+        raise ParameterError(f"duration_s: {float(duration_s):g} s at fs_hz {float(fs_hz):g} Hz gives {count:.3g} "
+                             f"samples; expected at most {MAX_SAMPLES} (shorten the duration or lower the "
+                             f"sampling rate)")
     n = int(round(duration_s * fs_hz)) + 1
     if n > MAX_SAMPLES:
         raise ParameterError(f"duration_s: {duration_s!r} s at fs_hz {fs_hz!r} Hz gives {n} samples; expected at "
@@ -195,6 +200,9 @@ def sine_input(t, amplitude: float = 0.01, frequency_hz: float = 1.0):
             raise ParameterError(f"{name}: expected a finite value > 0, got {describe(v)}")
     t = real_array("t", t, error=SignalError, finite=False, nonempty=False, unit="s")
     w = 2 * np.pi * frequency_hz
+    if not is_finite(float(amplitude) * max(w, w * w)):
+        raise ParameterError(f"amplitude: {float(amplitude):g} m at {float(frequency_hz):g} Hz gives a wheel "
+                             f"velocity or acceleration beyond float range; expected a smaller amplitude")
     return amplitude * np.sin(w * t), amplitude * w * np.cos(w * t)
 
 

@@ -84,6 +84,12 @@ def _user_message(text: str, flags: dict[str, str]) -> str:
         return _LIBRARY_WORDS.get(ident, ident)
 
     line = _IDENT.sub(repl, line)
+    head = re.match(r"([a-z][a-z0-9]*):", line)       # a one-word leading field (fs, amplitude), which
+    if head:                                            # _IDENT leaves alone: the option if there is one
+        word = head.group(1)
+        flag = next((flags[word + s] for s in ("", "_hz", "_s", "_m", "_kmh") if word + s in flags), None)
+        if flag is not None:
+            line = flag + line[head.end(1):]
     return line if len(line) <= 400 else line[:380] + f"... ({len(line)} characters)"
 
 

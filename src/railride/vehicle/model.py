@@ -560,9 +560,9 @@ class HalfVehicle:
             Q = np.linalg.solve(Z, Bu)                              # (n_f, n_dofs, n_in)
         except np.linalg.LinAlgError:
             raise ModelError(
-                "frequency_hz: the dynamic stiffness is singular at one of the frequencies "
-                "(frequency 0 Hz with rigid-body modes, i.e. zero longitudinal weights?); "
-                "expected frequencies > 0 Hz") from None
+                f"frequency_hz: the dynamic stiffness is singular at one of the frequencies (the lowest is "
+                f"{float(np.min(f)):g} Hz; at or numerically near 0 Hz the rigid-body modes, e.g. of zero "
+                f"longitudinal weights, have no stiffness); expected frequencies clearly above 0 Hz") from None
         Y = (Cq + jw * Cv - (w[:, None, None] ** 2) * Ca) @ Q + (Du + jw * Dv)
         units = tuple(self.output_unit(o) for o in outputs)
         return FrequencyResponse(f, np.moveaxis(Y, 0, -1), tuple(outputs),
