@@ -36,6 +36,8 @@ from .._validate import integer, real_array
 #: Largest grid density accepted (points per decade or per ripple period): far
 #: above what any RMS needs; a guard against grids that would exhaust memory.
 _MAX_POINTS = 100_000
+#: Most points of one part of the grid (as for the linear part below).
+_MAX_GRID = 2_000_000
 from ..track.spectra import load_track, speed_ms, wheel_delays
 from ..vehicle.parameters import VehicleParameters
 
@@ -111,7 +113,12 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
     f_hi = min(f_hi, band_hi)
     if not (f_hi > f_lo):
         raise TrackError(f"f_max_hz: expected above the lowest frequency {f_lo:g} Hz, got {f_hi:g}")
-    parts = [np.geomspace(f_lo, f_hi, max(int(math.ceil(points_per_decade * math.log10(f_hi / f_lo))), 2) + 1)]
+    n_log = points_per_decade * (math.log10(f_hi) - math.log10(f_lo))      # no f_hi / f_lo overflow
+    if not n_log <= _MAX_GRID:
+        raise TrackError(f"speed_kmh: {float(speed_kmh):g} km/h spreads the track spectrum over "
+                         f"{math.log10(f_hi) - math.log10(f_lo):.3g} decades ({f_lo:.3g} to {f_hi:.3g} Hz); "
+                         f"expected at most {_MAX_GRID} log-spaced points (raise the speed)")
+    parts = [np.geomspace(f_lo, f_hi, max(int(math.ceil(n_log)), 2) + 1)]
     for l in lam:
         w = abs(l)
         if l.imag <= 0 or w == 0:
@@ -127,7 +134,7 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
             df = 1.0 / (points_per_period * tau)
             n = int(math.ceil((lin_hi - f_lo) / df)) + 1
             if n > 2_000_000:
-                raise TrackError(f"speed_kmh: {v * 3.6:g} km/h needs {n} frequency points to resolve the "
+                raise TrackError(f"speed_kmh: {v * 3.6:g} km/h needs {n:.3g} frequency points to resolve the "
                                  f"wheelbase ripple up to {lin_hi:g} Hz; expected fewer (raise the speed "
                                  f"or lower f_max_hz)")
             parts.append(np.linspace(f_lo, lin_hi, n))

@@ -694,7 +694,7 @@ def speed_sweep(system, output, track, speeds_kmh, params=None, weighting=None,
     -------
     SpeedSweep
     """
-    speeds = np.atleast_1d(real_array("speeds_kmh", speeds_kmh, error=TrackError, finite=False,
+    speeds = np.atleast_1d(real_array("speeds_kmh", speeds_kmh, ndim=(0, 1), error=TrackError, finite=False,
                                       nonempty=False, unit="km/h"))
     if speeds.size == 0:
         raise TrackError("speeds_kmh: expected at least one speed")

@@ -13,6 +13,7 @@ the response is of order ``(2 pi f / fs)^2 / 12`` (3e-6 at 1 Hz, 1 kHz).
 from __future__ import annotations
 
 import csv
+from numbers import Real
 from dataclasses import dataclass
 
 import control
@@ -144,7 +145,7 @@ def time_vector(duration_s: float, fs_hz: float) -> np.ndarray:
         For a non-positive value or more than ``MAX_SAMPLES`` samples.
     """
     for name, v in (("duration_s", duration_s), ("fs_hz", fs_hz)):
-        if not (isinstance(v, (int, float)) and np.isfinite(_float(v)) and v > 0):
+        if not (isinstance(v, Real) and np.isfinite(_float(v)) and v > 0):
             raise ParameterError(f"{name}: expected a finite value > 0, got {describe(v)}")
     count = float(duration_s) * float(fs_hz) + 1.0
     if not count <= MAX_SAMPLES:
@@ -196,7 +197,7 @@ def sine_input(t, amplitude: float = 0.01, frequency_hz: float = 1.0):
         [m] and [m/s].
     """
     for name, v in (("amplitude", amplitude), ("frequency_hz", frequency_hz)):
-        if not (isinstance(v, (int, float)) and np.isfinite(_float(v)) and v > 0):
+        if not (isinstance(v, Real) and np.isfinite(_float(v)) and v > 0):
             raise ParameterError(f"{name}: expected a finite value > 0, got {describe(v)}")
     t = real_array("t", t, error=SignalError, finite=False, nonempty=False, unit="s")
     w = 2 * np.pi * frequency_hz

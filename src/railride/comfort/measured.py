@@ -13,6 +13,7 @@ and what was expected.
 from __future__ import annotations
 
 import csv
+import math
 import os
 import re
 import warnings
@@ -23,7 +24,7 @@ import numpy as np
 
 from .._errors import SignalError
 from .._textio import parse_number, read_text, shorten
-from .._validate import sampling_rate
+from .._validate import path_like, sampling_rate
 
 __all__ = ["Measurement", "load_measurement", "TIME_COLUMN", "TIMESTEP_TOLERANCE", "time_column_unit"]
 
@@ -167,6 +168,9 @@ def _time_base(t: np.ndarray, label: str, column: str = TIME_COLUMN) -> tuple[fl
                           + (f" + the {q:g} s resolution of the stamps" if slack else "")
                           + "); resample the record")
     fs_t = 1.0 / mean_dt
+    if not math.isfinite(fs_t):
+        raise SignalError(f"{label}: time steps of {mean_dt:.3g} s give no finite sampling rate; expected a "
+                          f"time column in seconds (or with its unit, e.g. 'time [ms]')")
     # The rate the stamps were written from: a round rate (to the least-squares slope) whose
     # stamps t0 + k / fs reproduce every printed stamp to its resolution is taken exactly
     # (500 Hz, not 499.9999999999999 Hz). Rounding puts each stamp within q / 2 of the
@@ -262,9 +266,7 @@ def load_measurement(path, fs=None) -> Measurement:
         no channel, fewer than two samples, missing or inconsistent
         sampling rate.
     """
-    if path is None or not isinstance(path, (str, os.PathLike)):
-        raise SignalError(f"path: expected a CSV file path, got {path!r}")
-    path = Path(path)
+    path = Path(path_like("path", path, SignalError))
     label = str(path)
     fs_given = None if fs is None else sampling_rate(fs)
     text = read_text(path, label, SignalError, MAX_RECORD_BYTES)

@@ -36,7 +36,9 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import re
+import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -45,7 +47,7 @@ import numpy as np
 
 from .._errors import TrackError
 from .._textio import parse_number, shorten
-from .._validate import is_finite, real_number
+from .._validate import describe, is_finite, path_like, real_number
 from ..vehicle.parameters import VehicleParameters
 
 __all__ = [
@@ -53,6 +55,10 @@ __all__ = [
     "speed_ms", "wheel_offsets", "wheel_delays", "random_profile", "FRA_DEFAULT_MAX_WAVELENGTH_M",
     "MAX_SPEED_KMH",
 ]
+
+#: Most samples of one random profile (about 0.3 GB of work arrays); a guard
+#: against a length or spacing that would exhaust memory.
+_MAX_PROFILE_POINTS = 2**24
 
 #: Highest speed accepted: beyond any railway (the record is 574.8 km/h, 2007). [km/h]
 MAX_SPEED_KMH = 1000.0
@@ -97,6 +103,9 @@ def speed_ms(speed_kmh) -> float:
         Speed. [m/s]
     """
     v = real_number("speed_kmh", speed_kmh, "km/h", TrackError, minimum=0, strict=True, maximum=MAX_SPEED_KMH)
+    if v / 3.6 < sys.float_info.min:
+        raise TrackError(f"speed_kmh: {v:g} km/h is below the smallest normal float in m/s; expected a "
+                         f"speed > 0 km/h that is representable")
     return v / 3.6
 
 
@@ -559,9 +568,11 @@ def load_track(spec, max_wavelength_m: float | None = None, min_wavelength_m: fl
             raise TrackError(f"{given[0]}: applies to a CSV table only; the named spectrum {spec!r} has "
                              f"its own units (omit it)")
         return track_spectrum(spec, max_wavelength_m, min_wavelength_m)
-    if isinstance(spec, (str, Path)) and (str(spec).lower().endswith(".csv") or Path(spec).is_file()):
+    if isinstance(spec, (str, os.PathLike)):
+        path_like("track", spec, TrackError)
+    if isinstance(spec, (str, os.PathLike)) and (str(spec).lower().endswith(".csv") or Path(spec).is_file()):
         return TrackSpectrum.from_csv(spec, wavenumber_unit=wavenumber_unit, psd_unit=psd_unit)
-    raise TrackError(f"track {shorten(spec, 60) if isinstance(spec, str) else repr(spec)}: unknown; expected one of "
+    raise TrackError(f"track {shorten(spec, 60) if isinstance(spec, str) else describe(spec)}: unknown; expected one of "
                      f"{', '.join(TRACK_SPECTRA)} or a CSV table")
 
 
@@ -691,6 +702,9 @@ def random_profile(track, length_m: float, dx_m: float = 0.25, seed=None,
         raise TrackError(f"length_m, dx_m: expected finite dx > 0 and length >= 4 dx, got {L!r}, {dx!r}")
     if amplitudes not in ("gaussian", "deterministic"):
         raise TrackError(f"amplitudes: expected 'gaussian' or 'deterministic', got {amplitudes!r}")
+    if not L / dx <= _MAX_PROFILE_POINTS:
+        raise TrackError(f"length_m, dx_m: {L:g} m at a {dx:g} m spacing is {L / dx:.3g} points; expected at most "
+                         f"{_MAX_PROFILE_POINTS} (shorten the profile or widen the spacing)")
     n = int(round(L / dx))
     n += n % 2
     L = n * dx
