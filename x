@@ -194,7 +194,7 @@ endobj
 endobj
 19 0 obj
 <<
-/Author (railride) /CreationDate (D:20261216165134+00'00') /Creator (\(unspecified\)) /Keywords () /ModDate (D:20261216165134+00'00') /Producer (ReportLab PDF Library - \(opensource\)) 
+/Author (railride) /CreationDate (D:20261216162802+00'00') /Creator (\(unspecified\)) /Keywords () /ModDate (D:20261216162802+00'00') /Producer (ReportLab PDF Library - \(opensource\)) 
   /Subject (\(unspecified\)) /Title (railride report) /Trapped /False
 >>
 endobj
@@ -209,7 +209,7 @@ endobj
 /Filter [ /ASCII85Decode /FlateDecode ] /Length 1857
 >>
 stream
-Gat=,gN)%,&:O:Sm%^)n#QW`1[pG4hVirI,RO:lg'F@?)GYpk$Nq;pLJ-6-(,3[Mt>6=O!fRpNB!6B]M02qnW$K.6c4FbJ'EEI(/q8A'=TCDaCk4?i*M5;@=iU@hZZ=/P3,[nP'#+eU=$_dW%'eGAZ;'(X#^el)?@g@4^8iNRH%a>d#]mrIr&4a6;Lh\1*>i_!)D0d\DqqG=WI>$.WDl7"bi?!t2Vg4d"">Hms4*4VL$2NL^`-i8R+[`9]!FZTZ^ulZ:bf?8;4bZ^-q"uECXqll7E[b,S&YJXtmAp.Hf%R=>9:0bk\fVM1hM`O_mfu3;!i6[!T7=`;]pq&tWi]Op@?m%ghu7p.qm>/8S]/=a:k=CrgI'ZD]:qCK7@fa+V\Nso?EE./pB"qYe+[0_="Nes#?ZB;kC3MI*k@@7AFY-nA'./6B8'js$)Z;CQ)MYVm;PruH$I@h8r"V*#T3KGqXnK77Fi2Jh7eE>a[Na>+72tkI;JJ<1+m!f&!q6Ko-H5KY,I5]Bl@Yq6KCd6A!%u7N6&*"ZguVgJY,2iqQgmHk,6Xn;8qo)C>A](_NY[&kRu`9G5J-@O"a$Ij\C#98nk,T0;1R0LI^:@-QuC/$>_E5,/TFjg)\>5.uR-Z)q!@7MZP0B>7PpTVAfe[.W:naORT<MatWdH.#Pi.Xf.ph&g.M$^JM(!/ZHc-!T8Yd_.%SC>,+O%p=[DWalo4sBHck!_*MU_BcjBM;dM+KIRklH/b%q%>'EF0GTH4GE/`QHF'>0R"PAck+5!0TlCto/]'D-F%=Flo@8X-_2[+iXd\@6.7oZp6Vg*1?q7bD$Vt`%K%Qk@ng]DuZ>t:X(?;+=`?+cd#f-$'fLSDuc:gj-C7=)YRN3BK6L/BLNU>^d_?:]\#\+$#5;#SQbIHRU30$63##Fm?eO;Dc#esV&JkT5DUOiacA!a(t^DK>7\h#>=h@M/iC.j+Bq1a&hjf4cN)HPIkH\+9gW46h]cO@5J'@h4Ot\I^LJkn%80)q*^<N3=I(0C!A$BW&nR?K+[>4iGBsFiO`F_BJp%3QDS,`Q5r'LiS]f6>hiu+!L(!(^Ij&4;/\ZFtu0^89G-<fiPZK#'r6E<I0%GZWuo,cPUM#Cq$fc>EG>d+uPX]&W%0Jg;%coQ_@*5kVphcRJ?`S0q78Z!5E"e:J+'hS)^.lU`LnWI$t%mjDb9M"0I1U:NV>mfbZRN"4\YLNdO&DLDeEZ<I6<Q6+c3n/Nq[:bcihKX)*5a(,HkM;&P$A@&GhQXLGYrG6aI#i`WRdF%;NUEa<QoAfs3p\TY8E'*EGL&p(agcET(E.kGKsSFrnK_[PWQZY<mQ:,0UV9ApA]!B3nqjN%`A4DYM&Z$@c&UdGF#B_bg;2[=u*@.?W>FInu\<,0XU@DGVq]O4:'rL1>/7jCnG]=kbn:,"2Vq@fHjb2u!`e1!'bG]fF;#rC6FrG`Uc.(FIkK63WSoNo5nF(Zk[Hnr0Qe""Cm9cd`76I&7lakXFgcL(Q/ODF_NF*#gG>TC>g\]/!We;DlV,5kDsqqDMKAdJsF)a,!`5B5?("?"Wi-SL^6i8;Qo&l=nP2=fMJpTJK(e-$<5A[9b9ahCopho\J["2/qM07X6^0anQp'Oio!VD7r<DDrJ6dhk7*11A';=A3OpC)S<t/";`;C*SW]gR5ciN"NCel'o[0fVZG>psaJaD]5Bu1M7S*dhkr&gDSPk`l,33;(ZXBX:_4I\<,HoW0T>M**[hj9:J%Uqk.+;jbr4+N!i0RVM17^phEIIj$9$nk=)%g<*^qPU^Z-Nqn&gd-9MU:(Eu*54p\?lOOcGMK`oi!J;YplMcm(;bE_k(Q(LDKq/(2&9>5\@"#p5\l(CYR~>endstream
+Gat=,gN)%,&:O:Sm%^)n#QW`1[pG4hVirI,RO:lg'F@?)GYpk$Nq;pLJ-6-(,3[Mt>6=O!fRpNB!6B]M02qnW$K.6c4FbJ'EEI(/q8A'=TCDaCk4?i*M5;@=iU@hZZ=/P3,[nP'#+eU=$_dW%'eGAZ;'(X#^el)?@g@4^8iNRH%a>d#]mrIr&4a6;Lh\1*>i_!)D0d\DqqG=WI>$.WDl7"bi?!t2Vg4d"">Hms4*4VL$2NL^`-i8R+[`9]!FZTZ^ulZ:bf?8;4bZ^-q"uECXqll7E[b,S&YJXtmAp.Hf%R=>9:0bk\fVM1hM`O_mfu3;!i6[!T7=`;]pq&tWi]Op@?m%ghu7p.qm>/8S]/=a:k=CrgI'ZD]:qCK7@fa+V\Nso?EE./pB"qYe+[0_="Nes#?ZB;kC3MI*k@@7AFY-nA'./6B8'js$)Z;CQ)MYVm;PruH$I@h8r"V*i">mnqXnK77Fi2Jh7eE>a[Na>+72tkI;JJ<1+m!f&!q6Ko-H5KY,I5]Bl@Yq6KCd6A!%u7N6&*"ZguVgJY,2iqQgmHk,6Xn;8qo)C>A](_NY[&kRu`9G5J-@O"a$Ij\C#98nk,T0;1R0LI^:@-QuC/$>_E5,/TFjg)\>5.uR-Z)q!@7MZP0B>7PpTVAfe[.W:naORT<MatWdH.#Pi.Xf.ph&g.M$^JM(!/ZHc-!T8Yd_.%SC>,+O%p=[DWalo4sBHck!_*MU_BcjBM;dM+KIRklH/b%q%>'EF0GTH4GE/`QHF'>0R"PAck+5!0TlCto/]'D-F%=Flo@8X-_2[+iXd\@6.7oZp6Vg*1?q7bD$Vt`%K%Qk@ng]DuZ>t:X(?;+=`?+cd#f-$'fLSDuc:gj-C7=)YRN3BK6L/BLNU>^d_?:]\#\+$#5;#SQbIHRU30$63##Fm?eO;Dc#esV&JkT5DUOiacA!a(t^DK>7\h#>=h@M/iC.j+Bq1a&hjf4cN)HPIkH\+9gW46h]cO@5J'@h4Ot\I^LJkn%80)q*^<N3=I(0C!A$BW&nR?K+[>4iGBsFiO`F_BJp%3QDS,`Q5r'LiS]f6>hiu+!L(!(^Ij&4;/\ZFtu0^89G-<fiPZK#'r6E<I0%GZWuo,cPUM#Cq$fc>EG>d+uPX]&W%0Jg;%coQ_@*5kVphcRJ?`S0q78Z!5E"e:J+'hS)^.lU`LnWI$t%mjDb9M"0I1U:NV>mfbZRN"4\YLNdO&DLDeEZ<I6<Q6+c3n/Nq[:bcihKX)*5a(,HkM;&P$A@&GhQXLGYrG6aI#i`WRdF%;NUEa<QoAfs3p\TY8E'*EGL&p(agcET(E.kGKsSFrnK_[PWQZY<mQ:,0UV9ApA]!B3nqjN%`A4DYM&Z$@c&UdGF#B_bg;2[=u*@.?W>FInu\<,0XU@DGVq]O4:'rL1>/7jCnG]=kbn:,"2Vq@fHjb2u!`e1!'bG]fF;#rC6FrG`Uc.(FIkK63WSoNo5nF(Zk[Hnr0Qe""Cm9cd`76I&7lakXFgcL(Q/ODF_NF*#gG>TC>g\]/!We;DlV,5kDsqqDMKAdJsF)a,!`5B5?("?"Wi-SL^6i8;Qo&l=nP2=fMJpTJK(e-$<5A[9b9ahCopho\J["2/qM07X6^0anQp'Oio!VD7r<DDrJ6dhk7*11A';=A3OpC)S<t/";`;C*SW]gR5ciN"NCel'o[0fVZG>psaJaD]5Bu1M7S*dhkr&gDSPk`l,33;(ZXBX:_4I\<,HoW0T>M**[hj9:J%Uqk.+;jbr4+N!i0RVM17^phEIIj$9$nk=)%g<*^qPU^Z-Nqn&gd-9MU:(Eu*54p\?lOOcGMK`oi!J;YplMcm(;bE_k(Q(LDKq/(2&9>5\@"#p5\,9'7^~>endstream
 endobj
 22 0 obj
 <<
@@ -326,7 +326,7 @@ xref
 trailer
 <<
 /ID 
-[<db64152d50d2dff660941aeb679a1535><db64152d50d2dff660941aeb679a1535>]
+[<aa7ffc891d66813bfffc1583fa0a8cfa><aa7ffc891d66813bfffc1583fa0a8cfa>]
 % ReportLab generated PDF document -- digest (opensource)
 
 /Info 19 0 R

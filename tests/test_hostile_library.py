@@ -84,3 +84,11 @@ def test_measurement_file_edge_cases_are_signal_errors(tmp_path, text):
     p.write_text(text)
     with pytest.raises(rr.SignalError, match=str(p).replace("\\", "\\\\")[-10:]):
         rr.load_measurement(p)
+
+
+def test_binary_mode_shape_file_is_a_parameter_error(tmp_path):
+    # used to raise a bare UnicodeDecodeError
+    p = tmp_path / "shapes.csv"
+    p.write_bytes(b"%PDF-1.4\n%\x93\x8c\x8b\x9e binary")
+    with pytest.raises(rr.ParameterError, match="not UTF-8 text"):
+        rr.read_mode_shapes(p)

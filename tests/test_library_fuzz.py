@@ -198,10 +198,12 @@ VALID = {
 
 #: Keywords whose default is a number but that are not fuzzed, with the reason.
 KEYWORD_EXCLUDED = {
-    ("optimize_dampers", "*"): "each run is a full optimization; its options are checked in test_optimize.py",
-    ("pareto_front", "*"): "a full grid evaluation; its options are checked in test_optimize.py",
-    ("reproduce", "*"): "a full reproduction run; its options are checked in test_reproduce.py",
-    ("audit", "*"): "a full equation audit; scan_max_weight is checked in test_parameters.py",
+    # each valid call is a full run of seconds to minutes, and an accepted hostile keyword value
+    # would start one: too slow for this test (their positional arguments are still fuzzed)
+    ("optimize_dampers", "*"): "a full optimization per call",
+    ("pareto_front", "*"): "a full grid evaluation per call",
+    ("reproduce", "*"): "a full reproduction per call",
+    ("audit", "*"): "a full equation audit per call",
 }
 
 

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from .._errors import ParameterError
+from .._textio import read_text
 from .._validate import integer, path_like, real_array
 
 __all__ = ["CarBody", "ModeShapeTable", "free_free_roots", "beam_shape", "read_mode_shapes",
@@ -241,10 +242,7 @@ def read_mode_shapes(path, source: str | None = None) -> ModeShapeTable:
     """
     path = Path(path_like("path", path))
     src = source or f"mode_shapes {str(path)!r}"
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ParameterError(f"{src}: cannot be read ({exc.strerror})") from None
+    text = read_text(path, src, ParameterError)      # size limit, UTF-8/UTF-16, no binary
     rows, width, first = [], None, True
     for lineno, row in enumerate(csv.reader(text.splitlines()), 1):
         if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
