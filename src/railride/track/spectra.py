@@ -102,7 +102,16 @@ def speed_ms(speed_kmh) -> float:
     float
         Speed. [m/s]
     """
-    v = real_number("speed_kmh", speed_kmh, "km/h", TrackError, minimum=0, strict=True, maximum=MAX_SPEED_KMH)
+    if isinstance(speed_kmh, (complex, np.complexfloating)):
+        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}")
+    try:
+        v = float(speed_kmh)
+    except OverflowError:
+        v = math.inf
+    except (TypeError, ValueError):
+        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}") from None
+    if not math.isfinite(v) or v <= 0.0 or v > MAX_SPEED_KMH:
+        raise TrackError(f"speed_kmh: expected a finite speed > 0 and <= {MAX_SPEED_KMH:g} km/h, got {v:g}")
     if v / 3.6 < sys.float_info.min:
         raise TrackError(f"speed_kmh: {v:g} km/h is below the smallest normal float in m/s; expected a "
                          f"speed > 0 km/h that is representable")
