@@ -15,8 +15,8 @@ import numpy as np
 
 from ._errors import ArgumentTypeError, ParameterError, SignalError
 
-__all__ = ["complex_array", "complex_number", "describe", "finite_signal", "instance_of", "integer", "is_finite", "path_like", "positive_float",
-           "real_array", "real_number", "sampling_rate", "text"]
+__all__ = ["complex_array", "complex_number", "describe", "finite_signal", "instance_of", "integer",
+           "is_finite", "path_like", "positive_float", "real_array", "real_number", "sampling_rate", "text"]
 
 #: Longest shown value in a message [characters].
 _SHOWN = 40
