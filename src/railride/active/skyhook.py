@@ -2,9 +2,9 @@
 """
 
 from __future__ import annotations
-import math
 import numpy as np
 from .._errors import ControllerError
+from .._validate import instance_of, is_finite
 from .plants import ActuatedPlant
 from .problem import ControllerDesign, _state_feedback_loop
 
@@ -42,11 +42,12 @@ def skyhook_design(plant: ActuatedPlant, c_sky: float) -> ControllerDesign:
     ControllerError
         For another layout or a bad ``c_sky``.
     """
+    instance_of("plant", plant, ActuatedPlant, "an ActuatedPlant (actuated_plant)")
     if plant.layout != "secondary-vertical":
         raise ControllerError(
             f"controller 'skyhook': defined for the 'secondary-vertical' layout only (vertical "
             f"body velocity at the pivots); got layout {plant.layout!r}")
-    if not (isinstance(c_sky, (int, float)) and math.isfinite(c_sky) and c_sky >= 0):
+    if not (isinstance(c_sky, (int, float)) and is_finite(c_sky) and c_sky >= 0):
         raise ControllerError(f"c_sky: expected a finite number >= 0 [N s/m], got {c_sky!r}")
     K = c_sky * np.vstack([_pivot_velocity_row(plant, e) for e in plant.actuators])
     return ControllerDesign("skyhook", plant, _state_feedback_loop(plant, None, K, "skyhook"), K,

@@ -31,8 +31,15 @@ import math
 import numpy as np
 
 from .._errors import ParameterError, TrackError
+from .._validate import integer, real_array
 from ..track.spectra import load_track, speed_ms, wheel_delays
 from ..vehicle.parameters import VehicleParameters
+
+#: Largest grid density accepted (points per decade or per ripple period): far
+#: above what any RMS needs; a guard against grids that would exhaust memory.
+_MAX_POINTS = 100_000
+#: Most points of one part of the grid (as for the linear part below).
+_MAX_GRID = 2_000_000
 
 __all__ = ["RIPPLE_TOL", "integration_grid", "integrate_psd", "ripple_band", "power_law_tail",
            "psd_variance", "check_grid"]
@@ -88,6 +95,8 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
         (spectra reaching zero wavenumber) is added by the integrators as one
         rectangle.
     """
+    points_per_decade = integer("points_per_decade", points_per_decade, minimum=1, maximum=_MAX_POINTS)
+    points_per_period = integer("points_per_period", points_per_period, minimum=0, maximum=_MAX_POINTS)
     spec = load_track(track)
     v = speed_ms(speed_kmh)
     band_lo, band_hi = spec.band_hz(speed_kmh)
@@ -104,7 +113,12 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
     f_hi = min(f_hi, band_hi)
     if not (f_hi > f_lo):
         raise TrackError(f"f_max_hz: expected above the lowest frequency {f_lo:g} Hz, got {f_hi:g}")
-    parts = [np.geomspace(f_lo, f_hi, max(int(math.ceil(points_per_decade * math.log10(f_hi / f_lo))), 2) + 1)]
+    n_log = points_per_decade * (math.log10(f_hi) - math.log10(f_lo))      # no f_hi / f_lo overflow
+    if not n_log <= _MAX_GRID:
+        raise TrackError(f"speed_kmh: {float(speed_kmh):g} km/h spreads the track spectrum over "
+                         f"{math.log10(f_hi) - math.log10(f_lo):.3g} decades ({f_lo:.3g} to {f_hi:.3g} Hz); "
+                         f"expected at most {_MAX_GRID} log-spaced points (raise the speed)")
+    parts = [np.geomspace(f_lo, f_hi, max(int(math.ceil(n_log)), 2) + 1)]
     for l in lam:
         w = abs(l)
         if l.imag <= 0 or w == 0:
@@ -120,7 +134,7 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
             df = 1.0 / (points_per_period * tau)
             n = int(math.ceil((lin_hi - f_lo) / df)) + 1
             if n > 2_000_000:
-                raise TrackError(f"speed_kmh: {v * 3.6:g} km/h needs {n} frequency points to resolve the "
+                raise TrackError(f"speed_kmh: {v * 3.6:g} km/h needs {n:.3g} frequency points to resolve the "
                                  f"wheelbase ripple up to {lin_hi:g} Hz; expected fewer (raise the speed "
                                  f"or lower f_max_hz)")
             parts.append(np.linspace(f_lo, lin_hi, n))
@@ -155,8 +169,11 @@ def integrate_psd(frequency_hz, psd, from_zero: bool = False):
     float or numpy.ndarray
         The variance, a float for a 1-D ``psd``, else shape (...). [unit^2]
     """
-    f = np.asarray(frequency_hz, float)
-    S = np.asarray(psd, float)
+    f = real_array("frequency_hz", frequency_hz, ndim=1, finite=False, nonempty=False, unit="Hz")
+    S = real_array("psd", psd, finite=False, nonempty=False)
+    if S.ndim < 1 or S.shape[-1] != f.size:
+        raise ParameterError(f"psd: got shape {S.shape}; expected a last axis of {f.size} values, one per "
+                             f"frequency")
     f1, f2, S1, S2 = f[:-1], f[1:], S[..., :-1], S[..., 1:]
     out = 0.5 * (S1 + S2) * (f2 - f1)
     coarse = np.flatnonzero((f1 > 0) & (f2 > 1.01 * f1))

@@ -18,6 +18,8 @@ import numpy as np
 
 from .._errors import SignalError
 from .._results import plain
+from .._validate import instance_of, real_array, real_number, sampling_rate
+from .measured import Measurement
 from .digital import weight_signal
 from .filters import weighting_parameters
 from .indices import iso2631_comfort, mean_comfort, sperling_scale, sperling_wz
@@ -59,6 +61,8 @@ def offset_warning(mean: float, std: float, channel: str = "") -> str | None:
         A sentence naming the mean when it is within :data:`GRAVITY_TOLERANCE`
         of +-g, or when ``|mean| > OFFSET_STD_RATIO * std``; else None.
     """
+    mean = real_number("mean", mean, "m/s^2", SignalError, finite=False)
+    std = real_number("std", std, "m/s^2", SignalError, finite=False)
     name = f"channel {channel!r}" if channel else "the channel"
     if abs(abs(mean) - STANDARD_GRAVITY) <= GRAVITY_TOLERANCE * STANDARD_GRAVITY:
         return (f"{name} has a mean of {mean:.4g} m/s^2, about gravity (g = {STANDARD_GRAVITY} m/s^2): "
@@ -164,7 +168,7 @@ def _exceeded(check: BasicMethodCheck) -> list[dict]:
 
 
 def _channel_stats(samples, remove_mean: bool):
-    x = np.asarray(samples, dtype=float)
+    x = real_array("samples", samples, error=SignalError, finite=False, nonempty=False)
     if x.ndim != 1 or x.size < 2:
         raise SignalError(f"samples: expected a 1-D record of at least 2 samples, got shape {x.shape}")
     mean = float(np.mean(x))
@@ -206,10 +210,10 @@ def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove
     ParameterError
         For an unknown weighting name.
     """
+    fs_hz = sampling_rate(fs_hz, "fs_hz")
     x, mean, std = _channel_stats(samples, remove_mean)
-    if not isinstance(start_s, (int, float)) or not np.isfinite(start_s) or start_s < 0:
-        raise SignalError(f"start_s: expected a time >= 0 s, got {start_s!r}")
-    first = int(round(float(start_s) * fs_hz))
+    start_s = real_number("start_s", start_s, "s", SignalError, minimum=0.0)
+    first = int(round(start_s * fs_hz))
     if first:
         _, mean, std = _channel_stats(np.asarray(samples, dtype=float)[first:], False)
         if remove_mean:
@@ -273,6 +277,7 @@ def evaluate_record(measurement, channel: str | None = None, weighting: str | No
     """
     from .._errors import ParameterError
 
+    instance_of("measurement", measurement, Measurement, "a Measurement (load_measurement)")
     if channel is None:
         if len(measurement.channels) != 1:
             raise ParameterError(f"channel: the record has {len(measurement.channels)} channels "
@@ -339,6 +344,7 @@ def evaluate_mean_comfort(measurement, remove_mean: bool = False) -> MeanComfort
     SignalError
         A missing axis channel or a record shorter than one 5-s window.
     """
+    instance_of("measurement", measurement, Measurement, "a Measurement (load_measurement)")
     lower = {name.lower(): name for name in measurement.channels}
     missing = [axis for axis in ("x", "y", "z") if axis not in lower]
     if missing:

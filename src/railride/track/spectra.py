@@ -36,7 +36,9 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import re
+import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -46,6 +48,7 @@ import numpy as np
 from .._errors import TrackError
 from .._results import plain
 from .._textio import parse_number, shorten
+from .._validate import describe, is_finite, path_like, real_number
 from ..vehicle.parameters import VehicleParameters
 
 __all__ = [
@@ -53,6 +56,10 @@ __all__ = [
     "speed_ms", "wheel_offsets", "wheel_delays", "random_profile", "FRA_DEFAULT_MAX_WAVELENGTH_M",
     "MAX_SPEED_KMH",
 ]
+
+#: Most samples of one random profile (about 0.3 GB of work arrays); a guard
+#: against a length or spacing that would exhaust memory.
+_MAX_PROFILE_POINTS = 2**24
 
 #: Highest speed accepted: beyond any railway (the record is 574.8 km/h, 2007). [km/h]
 MAX_SPEED_KMH = 1000.0
@@ -96,12 +103,19 @@ def speed_ms(speed_kmh) -> float:
     float
         Speed. [m/s]
     """
+    if isinstance(speed_kmh, (complex, np.complexfloating)):
+        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}")
     try:
         v = float(speed_kmh)
+    except OverflowError:
+        v = math.inf
     except (TypeError, ValueError):
-        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {speed_kmh!r}") from None
+        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}") from None
     if not math.isfinite(v) or v <= 0.0 or v > MAX_SPEED_KMH:
         raise TrackError(f"speed_kmh: expected a finite speed > 0 and <= {MAX_SPEED_KMH:g} km/h, got {v:g}")
+    if v / 3.6 < sys.float_info.min:
+        raise TrackError(f"speed_kmh: {v:g} km/h is below the smallest normal float in m/s; expected a "
+                         f"speed > 0 km/h that is representable")
     return v / 3.6
 
 
@@ -319,7 +333,7 @@ class TrackSpectrum:
                            name=self.name if self.is_rational else f"{self.name}~")
         lam = max_wavelength_m if max_wavelength_m is not None else (
             self.max_wavelength_m if math.isfinite(self.max_wavelength_m) else FRA_DEFAULT_MAX_WAVELENGTH_M)
-        if not (isinstance(lam, (int, float)) and math.isfinite(lam) and lam > 0):
+        if not (isinstance(lam, (int, float)) and is_finite(lam) and lam > 0):
             raise TrackError(f"max_wavelength_m: expected a finite wavelength > 0 m, got {lam!r}")
         return replace(self, a=2 * math.pi / lam, min_wavenumber=0.0, max_wavenumber=math.inf,
                        name=f"{self.name}~{lam:g}m",
@@ -533,6 +547,8 @@ def track_spectrum(name: str, max_wavelength_m: float | None = None,
 def _check_wavelength(field_name, value) -> float:
     try:
         v = float(value)
+    except OverflowError:
+        v = math.inf
     except (TypeError, ValueError):
         v = math.nan
     if math.isnan(v) or v <= 0:
@@ -562,9 +578,11 @@ def load_track(spec, max_wavelength_m: float | None = None, min_wavelength_m: fl
             raise TrackError(f"{given[0]}: applies to a CSV table only; the named spectrum {spec!r} has "
                              f"its own units (omit it)")
         return track_spectrum(spec, max_wavelength_m, min_wavelength_m)
-    if isinstance(spec, (str, Path)) and (str(spec).lower().endswith(".csv") or Path(spec).is_file()):
+    if isinstance(spec, (str, os.PathLike)):
+        path_like("track", spec, TrackError)
+    if isinstance(spec, (str, os.PathLike)) and (str(spec).lower().endswith(".csv") or Path(spec).is_file()):
         return TrackSpectrum.from_csv(spec, wavenumber_unit=wavenumber_unit, psd_unit=psd_unit)
-    raise TrackError(f"track {shorten(spec, 60) if isinstance(spec, str) else repr(spec)}: unknown; expected one of "
+    raise TrackError(f"track {shorten(spec, 60) if isinstance(spec, str) else describe(spec)}: unknown; expected one of "
                      f"{', '.join(TRACK_SPECTRA)} or a CSV table")
 
 
@@ -697,14 +715,15 @@ def random_profile(track, length_m: float, dx_m: float = 0.25, seed=None,
     TrackProfile
     """
     spec = load_track(track)
-    try:
-        L, dx = float(length_m), float(dx_m)
-    except (TypeError, ValueError):
-        raise TrackError(f"length_m, dx_m: expected numbers, got {length_m!r}, {dx_m!r}") from None
+    L = real_number("length_m", length_m, "m", TrackError, finite=False)
+    dx = real_number("dx_m", dx_m, "m", TrackError, finite=False)
     if not (math.isfinite(L) and math.isfinite(dx) and dx > 0 and L >= 4 * dx):
         raise TrackError(f"length_m, dx_m: expected finite dx > 0 and length >= 4 dx, got {L!r}, {dx!r}")
     if amplitudes not in ("gaussian", "deterministic"):
         raise TrackError(f"amplitudes: expected 'gaussian' or 'deterministic', got {amplitudes!r}")
+    if not L / dx <= _MAX_PROFILE_POINTS:
+        raise TrackError(f"length_m, dx_m: {L:g} m at a {dx:g} m spacing is {L / dx:.3g} points; expected at most "
+                         f"{_MAX_PROFILE_POINTS} (shorten the profile or widen the spacing)")
     n = int(round(L / dx))
     n += n % 2
     L = n * dx
