@@ -173,6 +173,8 @@ VALID = {
     "skyhook_design": {"plant": lambda: _ex("plant"), "c_sky": lambda: 1e4},
     "evaluate_controller": {"design": lambda: _ex("design"), "track": lambda: "erri-low",
                             "speed_kmh": lambda: 120.0},
+    "compare_with_passive": {"design": lambda: _ex("design"), "track": lambda: "erri-low",
+                             "speed_kmh": lambda: 120.0},
     "comfort_goal": {"active": lambda: _ex("evaluation"), "passive": lambda: _ex("evaluation")},
     "design_controller": {"plant": lambda: _ex("plant"), "controller": lambda: "skyhook",
                           "track": lambda: "erri-low", "speed_kmh": lambda: 120.0},

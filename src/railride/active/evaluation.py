@@ -485,6 +485,7 @@ def compare_with_passive(design: ControllerDesign, track: str, speed_kmh: float,
     -------
     ActiveComparison
     """
+    instance_of("design", design, ControllerDesign, "a ControllerDesign (lqr_design, skyhook_design, ...)")
     from .problem import passive_design
 
     passive = evaluate_controller(passive_design(design.plant), track, speed_kmh, outputs=outputs)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import instance_of
 from .study_plots import plot_weight_map
 
 __all__ = ["plot_sweep_map", "plot_optimization_map", "plot_pareto_front"]
@@ -58,6 +59,9 @@ def plot_pareto_front(front, ax=None):
     -------
     matplotlib.axes.Axes
     """
+    from ..design.pareto import ParetoFront
+
+    instance_of("front", front, ParetoFront, "a ParetoFront (pareto_front)")
     if ax is None:
         import matplotlib.pyplot as plt
 
@@ -88,6 +92,9 @@ def plot_sweep_map(result, ax=None, significance_pct: float = 1.0):
     -------
     matplotlib.axes.Axes
     """
+    from ..design.sweeps import SweepResult
+
+    instance_of("result", result, SweepResult, "a SweepResult (sweep)")
     from ..comfort.naming import index_label
 
     ax = _axes(ax)
@@ -131,6 +138,9 @@ def plot_optimization_map(result, ax=None, significance_pct: float | None = None
     -------
     matplotlib.axes.Axes
     """
+    from ..design.optimization import OptimizationResult
+
+    instance_of("result", result, OptimizationResult, "an OptimizationResult (optimize_dampers)")
     ax = _axes(ax)
     sig = result.significance_pct if significance_pct is None else significance_pct
     g = result.grid

@@ -239,6 +239,9 @@ def plot_simulation(result, names=None, axes=None, label=None, **kw):
     -------
     numpy.ndarray of matplotlib.axes.Axes
     """
+    from ..analysis.time_simulation import SimulationResult
+
+    instance_of("result", result, SimulationResult, "a SimulationResult (simulate)")
     names = list(names or result.outputs)
     if axes is None:
         _, axes = _plt().subplots(len(names), 1, sharex=True, figsize=(7, 1.8 * len(names)), squeeze=False)
@@ -265,6 +268,9 @@ def plot_track_profile(profile, ax=None):
     -------
     matplotlib.lines.Line2D
     """
+    from ..track.spectra import TrackProfile
+
+    instance_of("profile", profile, TrackProfile, "a TrackProfile (random_profile)")
     ax = ax if ax is not None else _plt().gca()
     (line,) = ax.plot(profile.position_m, 1e3 * profile.elevation_m, lw=0.6, label=profile.track)
     ax.set_xlabel("position [m]")
