@@ -104,6 +104,12 @@ _MARGINAL_RESIDUE = 1e-10
 _RESIDUE_RTOL = 1e-5
 
 
+#: Residue engine: a block whose output columns are below this fraction of
+#: the output row's largest entry is not seen by that output (roundoff of
+#: the block rotation; see ``ResponseEvaluator._seen_blocks``). [-]
+_UNSEEN_TOL = 1e-12
+
+
 #: Residue engine: designs per chunk.
 _RESIDUE_CHUNK = 1024
 
@@ -484,7 +490,7 @@ class ResponseEvaluator:
         Y = np.einsum("noi,ni->no", Cq + 1j * w * Cv - w ** 2 * Ca, Q) + Du[:, :, j] + 1j * w * Dv[:, :, j]
         return sine_steady_state(Y.T[self._sig_out], self.case.amplitude, self._sine_gain[:, None])[1]
 
-    def _track_systems(self, theta):
+    def _track_systems(self, theta, blocks=None):
         """Displacement-input realizations of the designs, block by block, rigid-body modes removed.
 
         In mass-normalised coordinates ``p = M^(1/2) q``, rotated by the
@@ -503,6 +509,9 @@ class ResponseEvaluator:
         eta`` with ``U`` the orthonormal complement, is exact with unit
         mass: ``eta'' + U'C~U eta' + U'K~U eta = U'Q'M^-1/2 (K_u u + C_u u')``.
 
+        ``blocks`` (indices into the model's blocks; default: all) limits
+        the realizations to those blocks (:meth:`_seen_blocks`).
+
         Yields
         ------
         index, A, B, Cs, D, E
@@ -515,7 +524,9 @@ class ResponseEvaluator:
         """
         theta = np.asarray(theta, dtype=float)
         zero = np.zeros((theta.shape[0], len(self.outputs), len(_VERTICAL)))
-        for parts in self._block_parts():
+        every = self._block_parts()
+        for b in (range(len(every)) if blocks is None else blocks):
+            parts = every[b]
             Kt, Ct, Kut, Cut, Cqt, Cvt, Cat = (x0[None] + np.tensordot(theta, dx, axes=(1, 0))
                                                for x0, dx in parts)
             yield from self._block_systems(Kt, Ct, Kut, Cut, Cqt, Cvt, Cat, zero)
@@ -552,6 +563,36 @@ class ResponseEvaluator:
             self._parts_cache = [tuple((np.ascontiguousarray(a), np.ascontiguousarray(b)) for a, b in c)
                                  for c in cache]
         return self._parts_cache
+
+    def _seen_blocks(self):
+        """Indices of the blocks of :meth:`_block_parts` that some output of the evaluator sees.
+
+        A block contributes ``C~_s (s - A)^-1 B + D + E s`` with ``C~_s``,
+        ``D`` and ``E`` linear in the block's columns of the output rows
+        ``C~_q, C~_v, C~_a`` (:func:`railride._lti.second_order_realization`):
+        where those columns are zero for every design (``x0`` and every
+        ``dx_i``), the block adds nothing to any output and needs no
+        eigendecomposition. By the model's symmetry such a column is zero
+        exactly (e.g. the body's pitch does not see the bounce-like
+        blocks); the rotation ``hQ`` leaves roundoff there (~1e-15 of the
+        row), so "zero" means at most :data:`_UNSEEN_TOL` of the largest
+        entry of the same output row and part over all blocks. A coupling of
+        that size would change a variance by about that fraction (a cross
+        term, linear in it), far below the residue engine's accuracy.
+        """
+        if getattr(self, "_seen_cache", None) is None:
+            parts = self._block_parts()
+            n_out = len(self.outputs)
+            seen = np.zeros((len(parts), n_out), dtype=bool)
+            for p in range(4, 7):                                    # C~_q, C~_v, C~_a
+                mags = [np.maximum(np.abs(c[p][0]), np.abs(c[p][1]).max(axis=0)).max(axis=1)
+                        for c in parts]                                # (n_out,) per block
+                scale = np.max(mags, axis=0)
+                for b, mag in enumerate(mags):
+                    seen[b] |= mag > _UNSEEN_TOL * scale
+            # no block seen (an output of feedthrough only): keep the first, as before
+            self._seen_cache = [b for b in range(len(parts)) if seen[b].any()] or [0]
+        return self._seen_cache
 
     def _direct_terms(self, theta):
         """The output's own feedthrough ``D_u`` and ``D_v`` (G, n_out, 4), vertical wheels."""
@@ -634,12 +675,14 @@ class ResponseEvaluator:
         n_out = len(self.outputs)
         D, E = self._direct_terms(theta)
         D, E = D.copy(), E.copy()
-        size = 2 * self.model.M.shape[0]
+        seen = self._seen_blocks()
+        parts = self._block_parts()
+        size = 2 * sum(parts[b][0][0].shape[0] for b in seen)          # states of the seen blocks
         lam = np.full((n, size), -1.0 + 0j)          # unused slots: a stable pole without residue
         rho = np.zeros((n, n_out, 4, size), dtype=complex)
         nv, nvi = np.zeros(n), np.zeros(n)
         fill = np.zeros(n, dtype=int)
-        for idx, A, B, Cs, Db, Eb in self._track_systems(theta):
+        for idx, A, B, Cs, Db, Eb in self._track_systems(theta, seen):
             whole = idx.size == n                       # every design: slices, no fancy indexing
             at = slice(None) if whole else idx
             D[at] += Db
