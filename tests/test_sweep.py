@@ -559,3 +559,68 @@ def test_left_eigenvectors_invert_the_eigenvector_matrix():
     ref = np.linalg.inv(V)
     assert np.abs(Vi - ref).max() <= 1e-10 * np.abs(ref).max()
     assert np.abs(Vi @ V - np.eye(10)).max() <= 1e-10
+
+
+def test_modal_inputs_equal_the_inverse_of_the_eigenvectors():
+    # (V^-1 B)^T and |V^-1|_F^2 without forming V^-1 equal numpy's inverse of V
+    # (random symmetric positive K, C, random B; tolerance 1e-10: the conditioning of V).
+    from railride.analysis.batch import _modal_inputs
+
+    rng = np.random.default_rng(6)
+    X = rng.normal(size=(6, 5, 5))
+    K = X @ np.swapaxes(X, 1, 2) * 50 + 5 * np.eye(5)
+    Y = rng.normal(size=(6, 5, 5))
+    C = Y @ np.swapaxes(Y, 1, 2)
+    A = np.zeros((6, 10, 10))
+    A[:, :5, 5:], A[:, 5:, :5], A[:, 5:, 5:] = np.eye(5), -K, -C
+    B = rng.normal(size=(6, 10, 4))
+    lam, V = np.linalg.eig(A)
+    VB, nvi = _modal_inputs(A, B, lam, V)
+    Vi = np.linalg.inv(V)
+    ref = np.swapaxes(Vi @ B, 1, 2)
+    assert np.abs(VB - ref).max() <= 1e-10 * np.abs(ref).max()
+    np.testing.assert_allclose(nvi, (np.abs(Vi) ** 2).sum(axis=(1, 2)), rtol=1e-10)
+    # an unsymmetric K (formulation "paper") takes the inverse
+    A[:, 5, 1] -= 0.5
+    lam, V = np.linalg.eig(A)
+    VB, nvi = _modal_inputs(A, B, lam, V)
+    Vi = np.linalg.inv(V)
+    np.testing.assert_allclose(VB, np.swapaxes(Vi @ B, 1, 2), rtol=1e-10, atol=1e-12 * np.abs(VB).max())
+
+
+def test_cholesky_margin_test_equals_the_smallest_eigenvalue():
+    # _exceeds(S, shift) is lambda_min(S) > shift (eigvalsh), for symmetric S with
+    # lambda_min at least 1e-6 away from the shift (far above the factorisation's roundoff),
+    # including indefinite and singular S.
+    from railride.analysis.batch import _exceeds
+
+    rng = np.random.default_rng(8)
+    X = rng.normal(size=(3000, 5, 5))
+    S = X @ np.swapaxes(X, 1, 2)
+    low = np.linalg.eigvalsh(S)[:, 0]
+    S = S + (rng.uniform(-1.0, 1.0, 3000) - low)[:, None, None] * np.eye(5)   # lambda_min in (-1, 1)
+    S[:10] = 0.0                                                              # singular (rigid)
+    lam = np.linalg.eigvalsh(S)[:, 0]
+    for shift in (1e-9, 0.3, -0.5):
+        keep = np.abs(lam - shift) > 1e-6
+        assert keep.sum() > 2900
+        np.testing.assert_array_equal(_exceeds(S, shift)[keep], (lam > shift)[keep])
+
+
+@pytest.mark.parametrize("signals", [["theta_c_ddot"], ["z_c_ddot"], [("z_front_ddot", "Wb"), "theta_c_ddot"]])
+def test_skipping_unseen_blocks_changes_nothing(monkeypatch, signals):
+    # The residue engine leaves out the blocks no output sees (the body's pitch does not see
+    # the bounce-like blocks and vice versa); with every block kept the RMS values are the
+    # same to roundoff (1e-10 relative: the terms left out are ~1e-15 of the row).
+    from railride.analysis.batch import TrackCase
+
+    ev = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")
+    if len(signals) == 1:
+        assert len(ev._seen_blocks()) < len(ev._block_parts())      # something is skipped
+    rng = np.random.default_rng(4)
+    theta = stage_coefficients(ev.model.base, np.r_[0.0, 0.0, 1.0, rng.uniform(0, 3, 20)],
+                               np.r_[0.0, 1.0, 0.0, rng.uniform(0, 3, 20)])
+    got = ev.rms(theta)
+    full = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")
+    monkeypatch.setattr(full, "_seen_blocks", lambda: list(range(len(full._block_parts()))))
+    np.testing.assert_allclose(got, full.rms(theta), rtol=1e-10)

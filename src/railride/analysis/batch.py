@@ -226,10 +226,7 @@ def _left_eigenvectors(A, lam, V):
     """
     m = A.shape[1] // 2
     K, C = -A[:, m:, :m], -A[:, m:, m:]
-    scale = np.maximum(np.abs(K).max(axis=(1, 2)), np.abs(C).max(axis=(1, 2)))
-    asym = np.maximum(np.abs(K - np.swapaxes(K, 1, 2)).max(axis=(1, 2)),
-                      np.abs(C - np.swapaxes(C, 1, 2)).max(axis=(1, 2)))
-    if not np.all(asym <= 1e-13 * scale):
+    if not _symmetric_pair(K, C):
         return _inverse_each(V)
     X = V[:, :m, :]                                                   # (G, m, 2m)
     CX = C @ X
@@ -238,6 +235,73 @@ def _left_eigenvectors(A, lam, V):
         d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
         Vi = np.concatenate([Y, X], axis=1) / d[:, None, :]          # column k: y_k / d_k
     return np.swapaxes(Vi, 1, 2)
+
+
+
+def _exceeds(S, shift):
+    """Where the symmetric ``S`` (G, n, n) has ``lambda_min(S) > shift``: a Cholesky factor of ``S - shift I``.
+
+    Vectorised over the designs (one column step per degree of freedom; no
+    LAPACK call, which would stop the batch at the first failure). The
+    factorisation is backward stable: a success means ``lambda_min(S) >=
+    shift - c n eps |S|`` with a small constant ``c``; a failure (or a
+    design that is not positive definite) means only "not shown".
+    """
+    g, n = S.shape[:2]
+    L = np.zeros_like(S)
+    ok = np.ones(g, dtype=bool)
+    for j in range(n):
+        row = L[:, j, :j]
+        d = S[:, j, j] - shift - np.einsum("gi,gi->g", row, row)
+        ok &= d > 0
+        ljj = np.sqrt(np.where(d > 0, d, 1.0))
+        L[:, j, j] = ljj
+        if j + 1 < n:
+            L[:, j + 1:, j] = (S[:, j + 1:, j] - np.einsum("gki,gi->gk", L[:, j + 1:, :j], row)) / ljj[:, None]
+    return ok
+
+
+
+def _symmetric_pair(K, C) -> bool:
+    """True if every design's ``K`` and ``C`` (G, m, m) are symmetric to 1e-13 of their largest entry."""
+    scale = np.maximum(np.abs(K).max(axis=(1, 2)), np.abs(C).max(axis=(1, 2)))
+    asym = np.maximum(np.abs(K - np.swapaxes(K, 1, 2)).max(axis=(1, 2)),
+                      np.abs(C - np.swapaxes(C, 1, 2)).max(axis=(1, 2)))
+    return bool(np.all(asym <= 1e-13 * scale))
+
+
+
+def _modal_inputs(A, B, lam, V):
+    """The modal input matrix ``(V^-1 B)^T`` and ``|V^-1|_F^2`` of ``A = [[0, I], [-K, -C]]``.
+
+    As :func:`_left_eigenvectors` (same formula, same fallback to an
+    inverse for unsymmetric blocks), without forming ``V^-1``: with ``Z``
+    the matrix of columns ``y_k`` and ``d_k = y_k^T v_k``, ``(V^-1 B)^T =
+    (B^T Z) / d`` and ``|V^-1|_F^2 = sum_k |y_k|^2 / |d_k|^2``.
+
+    Returns
+    -------
+    VB : numpy.ndarray
+        Shape (G, k, 2m) for ``B`` of shape (G, 2m, k); non-finite entries
+        (a defective eigenvalue) replaced by finite ones.
+    nvi : numpy.ndarray
+        ``|V^-1|_F^2``, shape (G,); ``inf`` or ``nan`` for a defective eigenvalue.
+    """
+    m = A.shape[1] // 2
+    K, C = -A[:, m:, :m], -A[:, m:, m:]
+    if not _symmetric_pair(K, C):
+        Vi = _inverse_each(V)
+        with np.errstate(over="ignore", invalid="ignore"):
+            nvi = np.einsum("gij,gij->g", Vi, Vi.conj()).real
+        return np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2), nvi
+    X = V[:, :m, :]                                                   # (G, m, 2m)
+    CX = C @ X
+    Z = np.concatenate([CX + X * lam[:, None, :], X], axis=1)        # column k: y_k
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
+        VB = (np.swapaxes(B, 1, 2) @ Z) / d[:, None, :]
+        nvi = ((Z.real ** 2 + Z.imag ** 2).sum(axis=1) / (d.real ** 2 + d.imag ** 2)).sum(axis=1)
+    return np.nan_to_num(VB), nvi
 
 
 
@@ -610,15 +674,18 @@ class ResponseEvaluator:
         n_dof = Kt.shape[1]
         g = Kt.shape[0]
         # Cheap exclusion first: sigma_min([K; C]) >= sigma_min(K + C) / sqrt(2) (triangle
-        # inequality), and for a symmetric K + C that is its smallest |eigenvalue| (eigvalsh,
-        # roundoff ~1e-16 against the 2 sqrt(2) _RIGID_TOL margin). Designs it does not clear
-        # (zero weights, or an unsymmetric K, C) get the SVD that counts the rigid directions.
+        # inequality), and for a symmetric K + C that is at least its smallest eigenvalue:
+        # a Cholesky factor of K + C - 4 sqrt(2) _RIGID_TOL I (roundoff ~1e-15 against the
+        # margin) clears a design (sigma_min >= 2 _RIGID_TOL: no rigid direction). Designs it
+        # does not clear (zero weights, or an unsymmetric K, C) get the SVD that counts the
+        # rigid directions, so the classification is the SVD's.
         S = Kn + Cn
         sym = np.abs(S - np.swapaxes(S, 1, 2)).max(axis=(1, 2)) <= 1e-14 * np.abs(S).max(axis=(1, 2))
         cleared = np.zeros(g, dtype=bool)
-        if sym.any():
-            with np.errstate(invalid="ignore"):
-                cleared[sym] = np.abs(np.linalg.eigvalsh(S[sym])).min(axis=1) >= 2 * math.sqrt(2) * _RIGID_TOL
+        if sym.all():
+            cleared = _exceeds(S, 4 * math.sqrt(2) * _RIGID_TOL)
+        elif sym.any():
+            cleared[sym] = _exceeds(S[sym], 4 * math.sqrt(2) * _RIGID_TOL)
         rigid = np.zeros(g, dtype=int)
         check = np.flatnonzero(~cleared)
         Vh = np.empty((g, n_dof, n_dof))
@@ -688,13 +755,11 @@ class ResponseEvaluator:
             D[at] += Db
             E[at] += Eb
             lb, V = np.linalg.eig(A)
-            Vi = _left_eigenvectors(A, lb, V)
-            with np.errstate(over="ignore", invalid="ignore"):
-                nv[at] += np.einsum("gij,gij->g", V, V.conj()).real
-                nvi[at] += np.einsum("gij,gij->g", Vi, Vi.conj()).real
+            VB, nvi_b = _modal_inputs(A, B, lb, V)                            # (G, 4, m), (G,)
             m = A.shape[1]
+            nv[at] += m                            # |V|_F^2: LAPACK's eigenvectors have unit 2-norm
+            nvi[at] += nvi_b
             CV = Cs @ V                                                       # (G, n_out, m)
-            VB = np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2)                     # (G, 4, m)
             f0 = fill[idx]
             if whole and (f0 == f0[0]).all():
                 lam[:, f0[0]:f0[0] + m] = lb
