@@ -624,3 +624,21 @@ def test_skipping_unseen_blocks_changes_nothing(monkeypatch, signals):
     full = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")
     monkeypatch.setattr(full, "_seen_blocks", lambda: list(range(len(full._block_parts()))))
     np.testing.assert_allclose(got, full.rms(theta), rtol=1e-10)
+
+
+def test_constant_block_decomposed_once_equals_per_design(monkeypatch):
+    # The bounce-like block of the rigid model does not depend on the longitudinal weights:
+    # decomposed once and broadcast, the RMS values equal those of one decomposition per
+    # design (1e-10 relative: roundoff), zero weights included.
+    from railride.analysis.batch import TrackCase
+
+    signals = ["z_c_ddot", ("z_front_ddot", "sperling-vertical")]
+    ev = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")
+    assert ev._constant_blocks()                                     # something is reused
+    rng = np.random.default_rng(9)
+    theta = stage_coefficients(ev.model.base, np.r_[0.0, 0.0, 1.0, rng.uniform(0, 3, 20)],
+                               np.r_[0.0, 1.0, 0.0, rng.uniform(0, 3, 20)])
+    got = np.concatenate([ev.rms(theta[:7]), ev.rms(theta[7:])], axis=1)   # the cache across calls
+    fresh = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")
+    monkeypatch.setattr(fresh, "_constant_blocks", lambda: [])
+    np.testing.assert_allclose(got, fresh.rms(theta), rtol=1e-10)

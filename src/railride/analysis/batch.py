@@ -658,6 +658,60 @@ class ResponseEvaluator:
             self._seen_cache = [b for b in range(len(parts)) if seen[b].any()] or [0]
         return self._seen_cache
 
+    def _constant_blocks(self):
+        """Indices of the blocks of :meth:`_block_parts` that no design changes.
+
+        A block is constant where every ``dx_i`` of its parts (``K~, C~,
+        K~_u, C~_u`` and the output columns) is at most :data:`_UNSEEN_TOL`
+        of the largest ``dx_i`` of the same part over all blocks (roundoff
+        of the rotation; e.g. the body's bounce, which the longitudinal
+        elements do not reach). Its eigendecomposition is done once per
+        evaluator (:meth:`_block_modes`).
+        """
+        if getattr(self, "_constant_cache", None) is None:
+            parts = self._block_parts()
+            const = np.ones(len(parts), dtype=bool)
+            for p in range(7):
+                mags = [float(np.abs(c[p][1]).max()) if c[p][1].size else 0.0 for c in parts]
+                const &= np.array(mags) <= _UNSEEN_TOL * max(mags)
+            self._constant_cache = [b for b in range(len(parts)) if const[b]]
+        return self._constant_cache
+
+    def _block_modes(self, theta, blocks):
+        """Modal form of the designs' blocks: ``(index, lambda, R, |V|_F^2, |V^-1|_F^2, D, E)``.
+
+        For each realization of :meth:`_track_systems` (designs ``index``
+        of one block and reduced order, ``m`` states): the poles ``lambda``
+        (G, m), the residues ``R = (C_s V)_o (V^-1 B)_(i, m)`` (G, n_out, 4,
+        m) of ``C_s (s - A)^-1 B``, the squared Frobenius norms of ``V`` and
+        ``V^-1`` and the block's ``D``, ``E``. A block of
+        :meth:`_constant_blocks` is decomposed once (the base design) and
+        broadcast to every design.
+        """
+        n = theta.shape[0]
+        const = self._constant_blocks()
+        if getattr(self, "_modes_cache", None) is None:
+            self._modes_cache = {}
+        for b in blocks:
+            if b in const:
+                if b not in self._modes_cache:
+                    self._modes_cache[b] = [self._modes(*sys) for sys in
+                                            self._track_systems(self.model.base[None, :], [b])]
+                for _, *arrays in self._modes_cache[b]:
+                    yield (np.arange(n),) + tuple(np.broadcast_to(a, (n,) + a.shape[1:]) for a in arrays)
+            else:
+                for sys in self._track_systems(theta, [b]):
+                    yield self._modes(*sys)
+
+    @staticmethod
+    def _modes(idx, A, B, Cs, Db, Eb):
+        """:meth:`_block_modes` of one realization (one batched eigendecomposition)."""
+        lb, V = np.linalg.eig(A)
+        VB, nvi = _modal_inputs(A, B, lb, V)                                  # (G, 4, m), (G,)
+        nv = np.full(idx.size, float(A.shape[1]))          # |V|_F^2: LAPACK's eigenvectors have unit 2-norm
+        CV = Cs @ V                                                           # (G, n_out, m)
+        return idx, lb, CV[:, :, None, :] * VB[:, None, :, :], nv, nvi, Db, Eb
+
     def _direct_terms(self, theta):
         """The output's own feedthrough ``D_u`` and ``D_v`` (G, n_out, 4), vertical wheels."""
         m = self.model
@@ -749,26 +803,23 @@ class ResponseEvaluator:
         rho = np.zeros((n, n_out, 4, size), dtype=complex)
         nv, nvi = np.zeros(n), np.zeros(n)
         fill = np.zeros(n, dtype=int)
-        for idx, A, B, Cs, Db, Eb in self._track_systems(theta, seen):
+        for idx, lb, R, nv_b, nvi_b, Db, Eb in self._block_modes(theta, seen):
             whole = idx.size == n                       # every design: slices, no fancy indexing
             at = slice(None) if whole else idx
             D[at] += Db
             E[at] += Eb
-            lb, V = np.linalg.eig(A)
-            VB, nvi_b = _modal_inputs(A, B, lb, V)                            # (G, 4, m), (G,)
-            m = A.shape[1]
-            nv[at] += m                            # |V|_F^2: LAPACK's eigenvectors have unit 2-norm
+            m = lb.shape[1]
+            nv[at] += nv_b
             nvi[at] += nvi_b
-            CV = Cs @ V                                                       # (G, n_out, m)
             f0 = fill[idx]
             if whole and (f0 == f0[0]).all():
                 lam[:, f0[0]:f0[0] + m] = lb
-                rho[:, :, :, f0[0]:f0[0] + m] = CV[:, :, None, :] * VB[:, None, :, :]
+                rho[:, :, :, f0[0]:f0[0] + m] = R
             else:
                 cols = f0[:, None] + np.arange(m)[None, :]                    # (G, m)
                 lam[idx[:, None], cols] = lb
                 rho[idx[:, None, None, None], np.arange(n_out)[None, :, None, None],
-                    np.arange(4)[None, None, :, None], cols[:, None, None, :]] = CV[:, :, None, :] * VB[:, None, :, :]
+                    np.arange(4)[None, None, :, None], cols[:, None, None, :]] = R
             fill[at] += m
         with np.errstate(over="ignore", invalid="ignore"):
             cond = np.sqrt(nv * nvi)
