@@ -86,20 +86,23 @@ def _accuracy(rows, quick):
     worst = 0.0
     for body in (None, CarBody(bending_frequencies=(9.0,))):
         am = AffineHalfVehicle(VehicleParameters().replace(car_body=body)) if body else AffineHalfVehicle()
-        signals = [("theta_c_ddot", None), ("z_front_ddot", "sperling-vertical")]
-        ev = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), am, method="residue")
+        signals = [("theta_c_ddot", None), ("z_front_ddot", "sperling-vertical"), ("z_c_ddot", None)]
         rng = np.random.default_rng(7)
         w = rng.uniform(0.0, 3.0, size=(n, 2))
         w[0] = 0.0                                       # zero weights: the rigid-body modes
         theta = stage_coefficients(am.base, w[:, 0], w[:, 1])
-        got = ev.rms(theta)
+        # all signals in one evaluator (every block seen), and each alone (the sweep's
+        # configuration: blocks the output does not see are skipped, constant ones reused)
+        together = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), am, method="residue").rms(theta)
+        alone = np.concatenate([ResponseEvaluator([s], TrackCase("erri-low", 120.0), am, method="residue").rms(theta)
+                                for s in signals])
         for k, t in enumerate(theta):
             model = HalfVehicle(am.parameters(t))
             for j, (out, wt) in enumerate(signals):
                 ref = track_response_rms(model, out, "erri-low", 120.0, weighting=wt, method="covariance")
-                worst = max(worst, abs(got[j, k] / ref - 1))
+                worst = max(worst, abs(together[j, k] / ref - 1), abs(alone[j, k] / ref - 1))
     rows.append(("residue engine vs covariance method", "<= 1e-9 relative",
-                 f"{worst:.1e} ({n} designs x 2 signals, rigid and 1 bending mode)",
+                 f"{worst:.1e} ({n} designs x 3 signals, together and alone, rigid and 1 bending mode)",
                  "PASS" if worst <= 1e-9 else "NOT MET"))
 
 
