@@ -28,7 +28,9 @@ evaluated with batched linear algebra (:class:`ResponseEvaluator`):
 
   summed over the wheel pairs (:func:`residue_variance`). Per design: one
   batched eigendecomposition per block of the (reduced) state matrix (the
-  model's exact symmetries split it, :meth:`AffineHalfVehicle.modal_blocks`) and
+  model's exact symmetries split it, :meth:`AffineHalfVehicle.modal_blocks`;
+  blocks no output sees are left out, a block no design changes is
+  decomposed once per evaluator) and
   ``O(L^2)`` arithmetic, ``L ~ 26`` poles. Rigid-body modes (zero
   longitudinal weights: ``K n = C n = 0``, uncontrollable by the track) are
   removed exactly before the eigendecomposition by a mass-orthogonal
@@ -778,7 +780,8 @@ class ResponseEvaluator:
         """Exact variances by residues (:func:`residue_variance`), no grid.
 
         Per design ``H_i(s) = sum_m rho_im / (s - mu_m) + D_i + E_i s`` from
-        one eigendecomposition per block of :meth:`_track_systems`; the
+        one eigendecomposition per block of :meth:`_track_systems` that an
+        output sees (:meth:`_seen_blocks`, :meth:`_block_modes`); the
         residues of ``T_i = W H_i G`` are ``rho_im W(mu_m) G(mu_m)`` at the
         plant poles, ``W(phi) H_i(phi) Res G`` at the filter poles and ``Res
         W H_i(nu) G(nu)`` at the weighting poles. A design falls back to the
