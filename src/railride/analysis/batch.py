@@ -28,7 +28,9 @@ evaluated with batched linear algebra (:class:`ResponseEvaluator`):
 
   summed over the wheel pairs (:func:`residue_variance`). Per design: one
   batched eigendecomposition per block of the (reduced) state matrix (the
-  model's exact symmetries split it, :meth:`AffineHalfVehicle.modal_blocks`) and
+  model's exact symmetries split it, :meth:`AffineHalfVehicle.modal_blocks`;
+  blocks no output sees are left out, a block no design changes is
+  decomposed once per evaluator) and
   ``O(L^2)`` arithmetic, ``L ~ 26`` poles. Rigid-body modes (zero
   longitudinal weights: ``K n = C n = 0``, uncontrollable by the track) are
   removed exactly before the eigendecomposition by a mass-orthogonal
@@ -102,6 +104,12 @@ _MARGINAL_RESIDUE = 1e-10
 #: grid's (~3e-5). The bound is pessimistic: nearly coincident poles give
 #: bounds of 1e-4 with actual errors of 1e-9 (checked against the covariance method of track_response_rms).
 _RESIDUE_RTOL = 1e-5
+
+
+#: Residue engine: a block whose output columns are below this fraction of
+#: the output row's largest entry is not seen by that output (roundoff of
+#: the block rotation; see ``ResponseEvaluator._seen_blocks``). [-]
+_UNSEEN_TOL = 1e-12
 
 
 #: Residue engine: designs per chunk.
@@ -227,10 +235,7 @@ def _left_eigenvectors(A, lam, V):
     """
     m = A.shape[1] // 2
     K, C = -A[:, m:, :m], -A[:, m:, m:]
-    scale = np.maximum(np.abs(K).max(axis=(1, 2)), np.abs(C).max(axis=(1, 2)))
-    asym = np.maximum(np.abs(K - np.swapaxes(K, 1, 2)).max(axis=(1, 2)),
-                      np.abs(C - np.swapaxes(C, 1, 2)).max(axis=(1, 2)))
-    if not np.all(asym <= 1e-13 * scale):
+    if not _symmetric_pair(K, C):
         return _inverse_each(V)
     X = V[:, :m, :]                                                   # (G, m, 2m)
     CX = C @ X
@@ -239,6 +244,73 @@ def _left_eigenvectors(A, lam, V):
         d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
         Vi = np.concatenate([Y, X], axis=1) / d[:, None, :]          # column k: y_k / d_k
     return np.swapaxes(Vi, 1, 2)
+
+
+
+def _exceeds(S, shift):
+    """Where the symmetric ``S`` (G, n, n) has ``lambda_min(S) > shift``: a Cholesky factor of ``S - shift I``.
+
+    Vectorised over the designs (one column step per degree of freedom; no
+    LAPACK call, which would stop the batch at the first failure). The
+    factorisation is backward stable: a success means ``lambda_min(S) >=
+    shift - c n eps |S|`` with a small constant ``c``; a failure (or a
+    design that is not positive definite) means only "not shown".
+    """
+    g, n = S.shape[:2]
+    L = np.zeros_like(S)
+    ok = np.ones(g, dtype=bool)
+    for j in range(n):
+        row = L[:, j, :j]
+        d = S[:, j, j] - shift - np.einsum("gi,gi->g", row, row)
+        ok &= d > 0
+        ljj = np.sqrt(np.where(d > 0, d, 1.0))
+        L[:, j, j] = ljj
+        if j + 1 < n:
+            L[:, j + 1:, j] = (S[:, j + 1:, j] - np.einsum("gki,gi->gk", L[:, j + 1:, :j], row)) / ljj[:, None]
+    return ok
+
+
+
+def _symmetric_pair(K, C) -> bool:
+    """True if every design's ``K`` and ``C`` (G, m, m) are symmetric to 1e-13 of their largest entry."""
+    scale = np.maximum(np.abs(K).max(axis=(1, 2)), np.abs(C).max(axis=(1, 2)))
+    asym = np.maximum(np.abs(K - np.swapaxes(K, 1, 2)).max(axis=(1, 2)),
+                      np.abs(C - np.swapaxes(C, 1, 2)).max(axis=(1, 2)))
+    return bool(np.all(asym <= 1e-13 * scale))
+
+
+
+def _modal_inputs(A, B, lam, V):
+    """The modal input matrix ``(V^-1 B)^T`` and ``|V^-1|_F^2`` of ``A = [[0, I], [-K, -C]]``.
+
+    As :func:`_left_eigenvectors` (same formula, same fallback to an
+    inverse for unsymmetric blocks), without forming ``V^-1``: with ``Z``
+    the matrix of columns ``y_k`` and ``d_k = y_k^T v_k``, ``(V^-1 B)^T =
+    (B^T Z) / d`` and ``|V^-1|_F^2 = sum_k |y_k|^2 / |d_k|^2``.
+
+    Returns
+    -------
+    VB : numpy.ndarray
+        Shape (G, k, 2m) for ``B`` of shape (G, 2m, k); non-finite entries
+        (a defective eigenvalue) replaced by finite ones.
+    nvi : numpy.ndarray
+        ``|V^-1|_F^2``, shape (G,); ``inf`` or ``nan`` for a defective eigenvalue.
+    """
+    m = A.shape[1] // 2
+    K, C = -A[:, m:, :m], -A[:, m:, m:]
+    if not _symmetric_pair(K, C):
+        Vi = _inverse_each(V)
+        with np.errstate(over="ignore", invalid="ignore"):
+            nvi = np.einsum("gij,gij->g", Vi, Vi.conj()).real
+        return np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2), nvi
+    X = V[:, :m, :]                                                   # (G, m, 2m)
+    CX = C @ X
+    Z = np.concatenate([CX + X * lam[:, None, :], X], axis=1)        # column k: y_k
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
+        VB = (np.swapaxes(B, 1, 2) @ Z) / d[:, None, :]
+        nvi = ((Z.real ** 2 + Z.imag ** 2).sum(axis=1) / (d.real ** 2 + d.imag ** 2)).sum(axis=1)
+    return np.nan_to_num(VB), nvi
 
 
 
@@ -492,7 +564,7 @@ class ResponseEvaluator:
         Y = np.einsum("noi,ni->no", Cq + 1j * w * Cv - w ** 2 * Ca, Q) + Du[:, :, j] + 1j * w * Dv[:, :, j]
         return sine_steady_state(Y.T[self._sig_out], self.case.amplitude, self._sine_gain[:, None])[1]
 
-    def _track_systems(self, theta):
+    def _track_systems(self, theta, blocks=None):
         """Displacement-input realizations of the designs, block by block, rigid-body modes removed.
 
         In mass-normalised coordinates ``p = M^(1/2) q``, rotated by the
@@ -511,6 +583,9 @@ class ResponseEvaluator:
         eta`` with ``U`` the orthonormal complement, is exact with unit
         mass: ``eta'' + U'C~U eta' + U'K~U eta = U'Q'M^-1/2 (K_u u + C_u u')``.
 
+        ``blocks`` (indices into the model's blocks; default: all) limits
+        the realizations to those blocks (:meth:`_seen_blocks`).
+
         Yields
         ------
         index, A, B, Cs, D, E
@@ -523,7 +598,9 @@ class ResponseEvaluator:
         """
         theta = np.asarray(theta, dtype=float)
         zero = np.zeros((theta.shape[0], len(self.outputs), len(_VERTICAL)))
-        for parts in self._block_parts():
+        every = self._block_parts()
+        for b in (range(len(every)) if blocks is None else blocks):
+            parts = every[b]
             Kt, Ct, Kut, Cut, Cqt, Cvt, Cat = (x0[None] + np.tensordot(theta, dx, axes=(1, 0))
                                                for x0, dx in parts)
             yield from self._block_systems(Kt, Ct, Kut, Cut, Cqt, Cvt, Cat, zero)
@@ -561,6 +638,90 @@ class ResponseEvaluator:
                                  for c in cache]
         return self._parts_cache
 
+    def _seen_blocks(self):
+        """Indices of the blocks of :meth:`_block_parts` that some output of the evaluator sees.
+
+        A block contributes ``C~_s (s - A)^-1 B + D + E s`` with ``C~_s``,
+        ``D`` and ``E`` linear in the block's columns of the output rows
+        ``C~_q, C~_v, C~_a`` (:func:`railride._lti.second_order_realization`):
+        where those columns are zero for every design (``x0`` and every
+        ``dx_i``), the block adds nothing to any output and needs no
+        eigendecomposition. By the model's symmetry such a column is zero
+        exactly (e.g. the body's pitch does not see the bounce-like
+        blocks); the rotation ``hQ`` leaves roundoff there (~1e-15 of the
+        row), so "zero" means at most :data:`_UNSEEN_TOL` of the largest
+        entry of the same output row and part over all blocks. A coupling of
+        that size would change a variance by about that fraction (a cross
+        term, linear in it), far below the residue engine's accuracy.
+        """
+        if getattr(self, "_seen_cache", None) is None:
+            parts = self._block_parts()
+            n_out = len(self.outputs)
+            seen = np.zeros((len(parts), n_out), dtype=bool)
+            for p in range(4, 7):                                    # C~_q, C~_v, C~_a
+                mags = [np.maximum(np.abs(c[p][0]), np.abs(c[p][1]).max(axis=0)).max(axis=1)
+                        for c in parts]                                # (n_out,) per block
+                scale = np.max(mags, axis=0)
+                for b, mag in enumerate(mags):
+                    seen[b] |= mag > _UNSEEN_TOL * scale
+            # no block seen (an output of feedthrough only): keep the first, as before
+            self._seen_cache = [b for b in range(len(parts)) if seen[b].any()] or [0]
+        return self._seen_cache
+
+    def _constant_blocks(self):
+        """Indices of the blocks of :meth:`_block_parts` that no design changes.
+
+        A block is constant where every ``dx_i`` of its parts (``K~, C~,
+        K~_u, C~_u`` and the output columns) is at most :data:`_UNSEEN_TOL`
+        of the largest ``dx_i`` of the same part over all blocks (roundoff
+        of the rotation; e.g. the body's bounce, which the longitudinal
+        elements do not reach). Its eigendecomposition is done once per
+        evaluator (:meth:`_block_modes`).
+        """
+        if getattr(self, "_constant_cache", None) is None:
+            parts = self._block_parts()
+            const = np.ones(len(parts), dtype=bool)
+            for p in range(7):
+                mags = [float(np.abs(c[p][1]).max()) if c[p][1].size else 0.0 for c in parts]
+                const &= np.array(mags) <= _UNSEEN_TOL * max(mags)
+            self._constant_cache = [b for b in range(len(parts)) if const[b]]
+        return self._constant_cache
+
+    def _block_modes(self, theta, blocks):
+        """Modal form of the designs' blocks: ``(index, lambda, R, |V|_F^2, |V^-1|_F^2, D, E)``.
+
+        For each realization of :meth:`_track_systems` (designs ``index``
+        of one block and reduced order, ``m`` states): the poles ``lambda``
+        (G, m), the residues ``R = (C_s V)_o (V^-1 B)_(i, m)`` (G, n_out, 4,
+        m) of ``C_s (s - A)^-1 B``, the squared Frobenius norms of ``V`` and
+        ``V^-1`` and the block's ``D``, ``E``. A block of
+        :meth:`_constant_blocks` is decomposed once (the base design) and
+        broadcast to every design.
+        """
+        n = theta.shape[0]
+        const = self._constant_blocks()
+        if getattr(self, "_modes_cache", None) is None:
+            self._modes_cache = {}
+        for b in blocks:
+            if b in const:
+                if b not in self._modes_cache:
+                    self._modes_cache[b] = [self._modes(*sys) for sys in
+                                            self._track_systems(self.model.base[None, :], [b])]
+                for _, *arrays in self._modes_cache[b]:
+                    yield (np.arange(n),) + tuple(np.broadcast_to(a, (n,) + a.shape[1:]) for a in arrays)
+            else:
+                for sys in self._track_systems(theta, [b]):
+                    yield self._modes(*sys)
+
+    @staticmethod
+    def _modes(idx, A, B, Cs, Db, Eb):
+        """:meth:`_block_modes` of one realization (one batched eigendecomposition)."""
+        lb, V = np.linalg.eig(A)
+        VB, nvi = _modal_inputs(A, B, lb, V)                                  # (G, 4, m), (G,)
+        nv = np.full(idx.size, float(A.shape[1]))          # |V|_F^2: LAPACK's eigenvectors have unit 2-norm
+        CV = Cs @ V                                                           # (G, n_out, m)
+        return idx, lb, CV[:, :, None, :] * VB[:, None, :, :], nv, nvi, Db, Eb
+
     def _direct_terms(self, theta):
         """The output's own feedthrough ``D_u`` and ``D_v`` (G, n_out, 4), vertical wheels."""
         m = self.model
@@ -577,15 +738,18 @@ class ResponseEvaluator:
         n_dof = Kt.shape[1]
         g = Kt.shape[0]
         # Cheap exclusion first: sigma_min([K; C]) >= sigma_min(K + C) / sqrt(2) (triangle
-        # inequality), and for a symmetric K + C that is its smallest |eigenvalue| (eigvalsh,
-        # roundoff ~1e-16 against the 2 sqrt(2) _RIGID_TOL margin). Designs it does not clear
-        # (zero weights, or an unsymmetric K, C) get the SVD that counts the rigid directions.
+        # inequality), and for a symmetric K + C that is at least its smallest eigenvalue:
+        # a Cholesky factor of K + C - 4 sqrt(2) _RIGID_TOL I (roundoff ~1e-15 against the
+        # margin) clears a design (sigma_min >= 2 _RIGID_TOL: no rigid direction). Designs it
+        # does not clear (zero weights, or an unsymmetric K, C) get the SVD that counts the
+        # rigid directions, so the classification is the SVD's.
         S = Kn + Cn
         sym = np.abs(S - np.swapaxes(S, 1, 2)).max(axis=(1, 2)) <= 1e-14 * np.abs(S).max(axis=(1, 2))
         cleared = np.zeros(g, dtype=bool)
-        if sym.any():
-            with np.errstate(invalid="ignore"):
-                cleared[sym] = np.abs(np.linalg.eigvalsh(S[sym])).min(axis=1) >= 2 * math.sqrt(2) * _RIGID_TOL
+        if sym.all():
+            cleared = _exceeds(S, 4 * math.sqrt(2) * _RIGID_TOL)
+        elif sym.any():
+            cleared[sym] = _exceeds(S[sym], 4 * math.sqrt(2) * _RIGID_TOL)
         rigid = np.zeros(g, dtype=int)
         check = np.flatnonzero(~cleared)
         Vh = np.empty((g, n_dof, n_dof))
@@ -624,7 +788,8 @@ class ResponseEvaluator:
         """Exact variances by residues (:func:`residue_variance`), no grid.
 
         Per design ``H_i(s) = sum_m rho_im / (s - mu_m) + D_i + E_i s`` from
-        one eigendecomposition per block of :meth:`_track_systems`; the
+        one eigendecomposition per block of :meth:`_track_systems` that an
+        output sees (:meth:`_seen_blocks`, :meth:`_block_modes`); the
         residues of ``T_i = W H_i G`` are ``rho_im W(mu_m) G(mu_m)`` at the
         plant poles, ``W(phi) H_i(phi) Res G`` at the filter poles and ``Res
         W H_i(nu) G(nu)`` at the weighting poles. A design falls back to the
@@ -642,33 +807,30 @@ class ResponseEvaluator:
         n_out = len(self.outputs)
         D, E = self._direct_terms(theta)
         D, E = D.copy(), E.copy()
-        size = 2 * self.model.M.shape[0]
+        seen = self._seen_blocks()
+        parts = self._block_parts()
+        size = 2 * sum(parts[b][0][0].shape[0] for b in seen)          # states of the seen blocks
         lam = np.full((n, size), -1.0 + 0j)          # unused slots: a stable pole without residue
         rho = np.zeros((n, n_out, 4, size), dtype=complex)
         nv, nvi = np.zeros(n), np.zeros(n)
         fill = np.zeros(n, dtype=int)
-        for idx, A, B, Cs, Db, Eb in self._track_systems(theta):
+        for idx, lb, R, nv_b, nvi_b, Db, Eb in self._block_modes(theta, seen):
             whole = idx.size == n                       # every design: slices, no fancy indexing
             at = slice(None) if whole else idx
             D[at] += Db
             E[at] += Eb
-            lb, V = np.linalg.eig(A)
-            Vi = _left_eigenvectors(A, lb, V)
-            with np.errstate(over="ignore", invalid="ignore"):
-                nv[at] += np.einsum("gij,gij->g", V, V.conj()).real
-                nvi[at] += np.einsum("gij,gij->g", Vi, Vi.conj()).real
-            m = A.shape[1]
-            CV = Cs @ V                                                       # (G, n_out, m)
-            VB = np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2)                     # (G, 4, m)
+            m = lb.shape[1]
+            nv[at] += nv_b
+            nvi[at] += nvi_b
             f0 = fill[idx]
             if whole and (f0 == f0[0]).all():
                 lam[:, f0[0]:f0[0] + m] = lb
-                rho[:, :, :, f0[0]:f0[0] + m] = CV[:, :, None, :] * VB[:, None, :, :]
+                rho[:, :, :, f0[0]:f0[0] + m] = R
             else:
                 cols = f0[:, None] + np.arange(m)[None, :]                    # (G, m)
                 lam[idx[:, None], cols] = lb
                 rho[idx[:, None, None, None], np.arange(n_out)[None, :, None, None],
-                    np.arange(4)[None, None, :, None], cols[:, None, None, :]] = CV[:, :, None, :] * VB[:, None, :, :]
+                    np.arange(4)[None, None, :, None], cols[:, None, None, :]] = R
             fill[at] += m
         with np.errstate(over="ignore", invalid="ignore"):
             cond = np.sqrt(nv * nvi)
