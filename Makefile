@@ -21,7 +21,9 @@ report: $(VENV)/.installed
 
 test: $(VENV)/.installed
 	$(VENV)/bin/ruff check src tests analyses benchmarks
-	$(PY) -m pytest
+	# one BLAS thread: the tests solve many small systems, where threads only contend (5x slower
+	# on a 2-core machine for the FE reference of tests/test_flexible.py)
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m pytest
 
 clean:
 	rm -rf $(VENV) reports/figures reports/*.pdf
