@@ -166,7 +166,8 @@ def _time_base(t: np.ndarray, label: str, column: str = TIME_COLUMN) -> tuple[fl
                           f"tolerance {100 * TIMESTEP_TOLERANCE:g} %"
                           + (f" + the {q:g} s resolution of the stamps" if slack else "")
                           + "); resample the record")
-    fs_t = 1.0 / mean_dt
+    with np.errstate(over="ignore", divide="ignore"):  # refused just below, in one line
+        fs_t = float(1.0 / mean_dt) if mean_dt > 0 else math.inf
     if not math.isfinite(fs_t):
         raise SignalError(f"{label}: time steps of {mean_dt:.3g} s give no finite sampling rate; expected a "
                           f"time column in seconds (or with its unit, e.g. 'time [ms]')")
