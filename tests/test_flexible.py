@@ -477,7 +477,7 @@ def test_toml_round_trip(tmp_path):
     (dict(bending_frequencies=[]), r"bending_frequencies: expected at least one"),
     (dict(bending_frequencies=[9.0], bending_damping=-0.1), r"bending_damping\[0\].*0 <= zeta < 1.*-0.1"),
     (dict(bending_frequencies=[9.0], bending_damping=1.0), r"bending_damping\[0\].*got 1.0"),
-    (dict(bending_frequencies=[9.0, 20.0, 30.0], bending_damping=[0.02, 0.03]), r"expected 1 value or 3.*got 2"),
+    (dict(bending_frequencies=[9.0, 20.0, 30.0], bending_damping=[0.02, 0.03]), r"one per bending frequency \(3\), got 2"),
     (dict(bending_frequencies=[9.0], length=0.0), r"car_body.length.*> 0 m"),
 ])
 def test_bad_car_body_refused(body, match):
@@ -529,7 +529,7 @@ def test_floor_outside_body_and_paper_formulation_refused(tmp_path):
     (["--bending", "nan"], r"--bending\[0\].*got nan"),
     (["--bending", "9,x"], r"--bending: expected a number or a comma list"),
     (["--bending", "9", "--bending-damping", "1.2"], r"--bending-damping\[0\].*got 1.2"),
-    (["--bending", "9,20", "--bending-damping", "0.1,0.2,0.3"], r"--bending-damping: expected 1 value or 2"),
+    (["--bending", "9,20", "--bending-damping", "0.1,0.2,0.3"], r"--bending-damping: expected one damping ratio for all modes or one per bending frequency \(2\)"),
     (["--bending-damping", "0.02"], r"--bending-damping: expected --bending HZ or a vehicle file"),
     (["--bending", "9", "--formulation", "paper"], r"formulation 'paper'"),
 ])
@@ -546,7 +546,7 @@ def test_cli_bad_toml_tables_one_line_exit_2(tmp_path, capsys):
     (tmp_path / "s.csv").write_text("xi,m1\n-12,1\n0,-1\n-5,0\n12,1\n")
     cases = {
         "[car_body]\nbending_frequencies = [9.0]\nmode_shapes = \"s.csv\"\n": r"s.csv.*strictly increasing",
-        "[car_body]\nbending_frequencies = [9.0, 12.0]\nbending_damping = [0.1, 0.1, 0.1]\n": r"expected 1 value or 2",
+        "[car_body]\nbending_frequencies = [9.0, 12.0]\nbending_damping = [0.1, 0.1, 0.1]\n": r"one per bending frequency \(2\), got 3",
         "[car_body]\nbending_frequencies = [-1.0]\n": r"bending_frequencies\[0\].*-1.0",
         "[car_body]\nbending_frequency = [9.0]\n": r"unknown key 'bending_frequency'",
         "[car_body]\nbending_frequencies = [9.0]\nmode_shapes = \"nope.csv\"\n": r"nope.csv.*cannot be read",

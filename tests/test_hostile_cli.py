@@ -183,3 +183,27 @@ def test_signal_while_writing_leaves_no_temporary(tmp_path, sig):
     assert p.returncode == (130 if sig == signal.SIGINT else 128 + sig), err
     assert "Traceback" not in err and err.count("\n") == 1, err
     assert list(out_dir.iterdir()) == []
+
+
+# A later campaign: refusals must name the user's flag and print plain numbers.
+@pytest.mark.parametrize("argv, expected", [
+    (["optimize", "--min-k1x", "-1"], "--min-k1x: got -1"),
+    (["optimize", "--max-damper-force", "0"], "--max-damper-force: got 0"),
+    (["weighting", "Wk", "--frequency", "-1"], "--frequency: got -1"),
+])
+def test_refusals_name_the_users_flag(capsys, argv, expected):
+    from railride.cli import main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and expected in err[0]
+
+
+def test_non_finite_sample_is_printed_as_a_number(tmp_path, capsys):
+    from railride.cli import main
+
+    f = tmp_path / "rec.csv"
+    f.write_text("t,z\n" + "".join(f"{k / 500},{'nan' if k == 7 else 0.1}\n" for k in range(2000)))
+    assert main(["evaluate", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "column 'z': nan;" in err and "np.float64" not in err

@@ -43,10 +43,10 @@ def handler(args) -> int:
         f = np.asarray(args.frequency_hz, dtype=float)
         bad = [v for v in f if not (math.isfinite(v) and v > 0)]
         if bad:
-            raise ParameterError(f"--freq: got {float(bad[0]):g}; expected finite frequencies > 0 [Hz]")
+            raise ParameterError(f"--frequency: got {float(bad[0]):g}; expected finite frequencies > 0 [Hz]")
         bad = [v for v in f if not (FREQ_RANGE_HZ[0] <= v <= FREQ_RANGE_HZ[1])]
         if bad:
-            raise ParameterError(f"--freq: got {float(bad[0]):g} Hz; expected {FREQ_RANGE_HZ[0]:g} to "
+            raise ParameterError(f"--frequency: got {float(bad[0]):g} Hz; expected {FREQ_RANGE_HZ[0]:g} to "
                                  f"{FREQ_RANGE_HZ[1]:g} Hz (beyond, the magnitude underflows double precision)")
     h = weighting_response(params.name, f)
     mag = np.abs(h)

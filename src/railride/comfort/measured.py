@@ -306,7 +306,7 @@ def load_measurement(path, fs=None) -> Measurement:
     finite = np.isfinite(data)
     if not finite.all():
         i, j = (int(v) for v in np.argwhere(~finite)[0])
-        raise SignalError(f"{label}: row {i + 2}, column {shorten(header[j])}: {data[i, j]!r}; "
+        raise SignalError(f"{label}: row {i + 2}, column {shorten(header[j])}: {float(data[i, j])}; "
                           f"expected finite samples (no NaN or inf)")
 
     if time_name is not None:

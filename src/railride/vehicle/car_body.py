@@ -310,8 +310,8 @@ def check_bending_damping(values, n_modes: int, field_name: str = "car_body.bend
     except TypeError:
         raise ParameterError(f"{field_name}: expected a damping ratio or a list of them, got {values!r}") from None
     if len(values) not in (1, n_modes):
-        raise ParameterError(f"{field_name}: expected 1 value or {n_modes} (one per bending "
-                             f"frequency), got {len(values)}")
+        raise ParameterError(f"{field_name}: expected one damping ratio for all modes or one per bending "
+                             f"frequency ({n_modes}), got {len(values)}")
     out = []
     for i, v in enumerate(values):
         if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(_float(v)) or not 0 <= v < 1:
