@@ -319,8 +319,16 @@ def _optimization_effect():
     return rr.evaluate_study(s, parts=("optimization",)).optimization_effect
 
 
+def _paper_reproduction():
+    import railride as rr
+
+    s = rr.Study("paper", rr.VehicleParameters(), "Table 2", (rr.Design("as given"),),
+                 rr.Case(points=("z_front_ddot",), speeds_kmh=(120.0,)))
+    return rr.evaluate_study(s, parts=("paper",)).paper
+
+
 BUILDERS = {
-    "StudyResult": _study_result, "ComfortValue": _comfort_value, "DesignComparison": _design_comparison,
+    "StudyResult": _study_result, "PaperReproduction": _paper_reproduction, "ComfortValue": _comfort_value, "DesignComparison": _design_comparison,
     "ActiveResult": _active_result, "FlexibilityResult": _flexibility_result,
     "OptimizationEffect": _optimization_effect,
     "ControllerDesign": _controller_design, "ActiveEvaluation": _active_evaluation,

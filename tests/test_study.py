@@ -144,3 +144,43 @@ def test_flexible_body_study_against_the_covariance_engine():
     assert f.rms_rigid[i] == pytest.approx(rigid, rel=2e-4)
     assert f.rms_flexible[i] > 1.1 * f.rms_rigid[i]          # the 9 Hz mode sits where Sperling peaks
     assert r.flexibility and not r.active
+
+
+def _one_point(vehicle, source, **kw):
+    return rr.Study("paper part", vehicle, source, (rr.Design("as given"),),
+                    rr.Case(points=("z_front_ddot",), speeds_kmh=(120.0,)), **kw)
+
+
+def test_paper_part_is_the_library_reproduction_of_the_study_vehicle():
+    # the "paper" part holds what the paper layer computes for the study's vehicle
+    # (plumbing: the same calls as `railride reproduce` and `railride audit`)
+    from railride.paper.equation_audit import audit
+    from railride.paper.reproduction import reproduce
+
+    r = rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("paper",))
+    p = r.paper
+    assert isinstance(p, rr.study.PaperReproduction)
+    assert p.reproduction.settings["formulation"] == "lagrange"
+    assert p.printed.settings["formulation"] == "paper"
+    v = rr.VehicleParameters()
+    assert p.reproduction.to_dict() == reproduce(v).to_dict()
+    assert p.printed.to_dict() == reproduce(v, formulation="paper", time_domain=False).to_dict()
+    assert p.audit.to_dict() == audit(v).to_dict()
+    # the printed equations are steady state only: no maxima from rest
+    assert p.printed.table4["theta_c_ddot_amplitude"]["with"]["model_max_from_rest"] is None
+    assert p.reproduction.table4["theta_c_ddot_amplitude"]["with"]["model_max_from_rest"] is not None
+    assert r.to_dict()["paper"]["reproduction"] == p.reproduction.to_dict()
+    assert "Paper reproduction" in str(p)
+
+
+def test_paper_part_only_when_the_study_includes_the_reproduction():
+    other = rr.VehicleParameters().replace(m_c=41750.0)
+    assert rr.evaluate_study(_one_point(other, "inline"), parts=("paper",)).paper is None
+    assert rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2", reproduce_paper=False),
+                             parts=("paper",)).paper is None
+    assert rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("comfort",)).paper is None
+    asked = rr.evaluate_study(_one_point(other, "inline", reproduce_paper=True), parts=("paper",)).paper
+    table2 = rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("paper",)).paper
+    # computed for the study's own (heavier) vehicle: its body modes are lower than Table 2's
+    f = lambda p: [r["lagrange_hz"] for r in p.audit.effects["mode_comparison"]]  # noqa: E731
+    assert min(f(asked)) < min(f(table2))

@@ -158,7 +158,11 @@ def _heading(ctx, text, level=1):
 def _section_model(ctx):
     from ..paper.equation_audit import audit
 
-    a = audit(ctx.params)
+    return _model_pages(ctx, audit(ctx.params))
+
+
+def _model_pages(ctx, a):
+    """The model-and-audit section laid out from an :class:`~railride.paper.equation_audit.Audit`."""
     e = a.effects
     ctx.findings["audit"] = a
     out = [_heading(ctx, "The paper's equations: model and audit"),
@@ -214,13 +218,27 @@ def _section_modes(ctx):
 
 
 def _section_reproduction(ctx):
+    from ..paper.reproduction import reproduce
+
+    return _reproduction_pages(ctx, reproduce(ctx.params), reproduce(ctx.params, formulation="paper",
+                                                                     time_domain=False))
+
+
+def _paper_pages(ctx, paper):
+    """The model-and-audit and reproduction sections laid out from a :class:`~railride.study.PaperReproduction`."""
+    return _model_pages(ctx, paper.audit) + _reproduction_pages(ctx, paper.reproduction, paper.printed)
+
+
+def _reproduction_pages(ctx, r, rp):
+    """The Tables 4 and 5 section laid out from two :class:`~railride.paper.reproduction.Reproduction`.
+
+    ``r``: the energy formulation, simulated from rest; ``rp``: the printed
+    equations, steady state only.
+    """
     import matplotlib.pyplot as plt
 
-    from ..paper.reproduction import reproduce
     from ..plotting.reproduction_plots import plot_ride_index_over_time, plot_time_history
 
-    r = reproduce(ctx.params)
-    rp = reproduce(ctx.params, formulation="paper", time_domain=False)
     ctx.findings["reproduction"] = r
     ctx.findings["reproduction_paper"] = rp
     s = r.settings

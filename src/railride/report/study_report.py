@@ -488,7 +488,7 @@ def study_story(res, sections=None, progress=None) -> tuple[list, ReportContext,
              if not (x == "optimization" and res.optimization is None)
              and not (x == "flexibility" and not res.flexibility)
              and not (x == "active" and not res.active)
-             and not (x == "reproduction" and not s.includes_reproduction)]
+             and not (x == "reproduction" and res.paper is None)]
     chosen = [x for x in avail if sections is None or x in sections]
     from reportlab.lib.units import cm
     from reportlab.platypus import CondPageBreak
@@ -498,9 +498,9 @@ def study_story(res, sections=None, progress=None) -> tuple[list, ReportContext,
     for name in chosen:
         story.append(CondPageBreak(7 * cm))     # no section heading alone at the foot of a page
         if name == "reproduction":
-            from .document import _section_model, _section_reproduction
+            from .document import _paper_pages
 
-            story += _section_model(ctx) + _section_reproduction(ctx)
+            story += _paper_pages(ctx, res.paper)
         else:
             story += _BUILDERS[name](ctx, res)
         if progress:
@@ -553,7 +553,7 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
         raise ParameterError(f"out: directory {str(parent)!r} does not exist")
     need = {"comfort": {"comfort", "psd"}, "resonances": {"resonances"}, "speed": {"speed"},
             "flexibility": {"flexibility"},
-            "optimization": {"optimization"}, "active": {"active"}}
+            "optimization": {"optimization"}, "active": {"active"}, "reproduction": {"paper"}}
     parts = None if sections is None else set().union(*[need.get(x, set()) for x in sections])
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,

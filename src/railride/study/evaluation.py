@@ -7,7 +7,9 @@ with the comfort index that applies under its honest name
 (:func:`railride.comfort.naming.comfort_indices`); each design's change
 against the reference design (the study's first), flagged insignificant
 below the study's threshold; the ride over speed; the optimization and the
-active layouts when the study asks for them.
+active layouts when the study asks for them; the paper's equation audit and
+reproduction of Tables 4 and 5 (:class:`PaperReproduction`) when the study
+includes it (the paper's own vehicle, or ``reproduce_paper = true``).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from .._validate import instance_of
 from .spec import Study
 
 __all__ = ["ComfortValue", "DesignComparison", "ActiveResult", "FlexibilityResult", "OptimizationEffect",
-           "StudyResult", "evaluate_study", "SPEED_POINTS", "STUDY_PARTS"]
+           "PaperReproduction", "StudyResult", "evaluate_study", "paper_reproduction", "SPEED_POINTS", "STUDY_PARTS"]
 
 #: Number of speeds of the ride-over-speed curves.
 SPEED_POINTS = 14
@@ -419,6 +421,11 @@ class StudyResult:
     optimization_effect : OptimizationEffect or None
         With an optimization: what its weights do to the centre floor and
         the body pitch, beside the objective.
+    paper : PaperReproduction or None
+        The paper's equation audit and Tables 4 and 5 reproduction for the
+        study's vehicle, when the study includes it
+        (:attr:`Study.includes_reproduction`) and the part ``"paper"`` was
+        asked for; None otherwise.
     """
 
     study: Study
@@ -433,6 +440,7 @@ class StudyResult:
     optimization: object = None
     active: list = field(default_factory=list)
     optimization_effect: object = None
+    paper: object = None
 
     def value(self, design: str, output: str, weighting: str | None, track: str | None = None,
               speed_kmh: float | None = None) -> ComfortValue:
@@ -469,6 +477,7 @@ class StudyResult:
                 "optimization": None if opt is None else opt.to_dict(),
                 "optimization_effect": None if self.optimization_effect is None else self.optimization_effect.to_dict(),
                 "active": [a.to_dict() for a in self.active],
+                "paper": None if self.paper is None else self.paper.to_dict(),
                 "speed_sweeps": [{"design": d, "output": o, "weighting": w, **v.to_dict()}
                                  for (d, o, w), v in self.speed_sweeps.items()],
                 "psds": [{"output": o, "weighting": w, "design": d, **p.to_dict()}
@@ -483,6 +492,58 @@ class StudyResult:
         lines += [f"  {v}" for v in self.comfort]
         lines += [f"  {c}" for c in self.comparisons]
         return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class PaperReproduction:
+    """The paper's equation audit and reproduction of Tables 4 and 5 for a study's vehicle.
+
+    Attributes
+    ----------
+    audit : Audit
+        The printed Eqs. (2)-(10) against the energy formulation
+        (:func:`railride.paper.equation_audit.audit`).
+    reproduction : Reproduction
+        Tables 4 and 5 and the figure values with the energy formulation
+        ('lagrange'), simulated from rest
+        (:func:`railride.paper.reproduction.reproduce`).
+    printed : Reproduction
+        The same with the printed equations (formulation 'paper'), steady
+        state only (no simulation from rest).
+    """
+
+    audit: object
+    reproduction: object
+    printed: object
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict: ``audit``, ``reproduction`` and ``printed``."""
+        return {"audit": self.audit.to_dict(), "reproduction": self.reproduction.to_dict(),
+                "printed": self.printed.to_dict()}
+
+    def __str__(self):
+        return "\n".join([f"Paper reproduction: {self.audit}", f"  {self.reproduction}", f"  {self.printed}"])
+
+
+def paper_reproduction(params) -> PaperReproduction:
+    """The paper's equation audit and Tables 4 and 5 reproduction for one vehicle.
+
+    Parameters
+    ----------
+    params : VehicleParameters
+        The vehicle (the paper's is Table 2).
+
+    Returns
+    -------
+    PaperReproduction
+    """
+    from ..paper.equation_audit import audit
+    from ..paper.reproduction import reproduce
+    from ..vehicle.parameters import VehicleParameters
+
+    instance_of("params", params, VehicleParameters)
+    return PaperReproduction(audit(params), reproduce(params), reproduce(params, formulation="paper",
+                                                                          time_domain=False))
 
 
 def _comparisons(study: Study, comfort: list) -> list:
@@ -541,7 +602,7 @@ def _active(study: Study, params, progress) -> list:
 
 
 #: The parts of a study :func:`evaluate_study` can compute.
-STUDY_PARTS = ("comfort", "psd", "resonances", "speed", "flexibility", "optimization", "active")
+STUDY_PARTS = ("comfort", "psd", "resonances", "speed", "flexibility", "optimization", "active", "paper")
 
 
 def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> StudyResult:
@@ -558,7 +619,9 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     parts : collection of str, optional
         Subset of :data:`STUDY_PARTS` to compute (default all; modes and the
         comfort values are always computed). Work for parts a report does
-        not show is not done.
+        not show is not done. The part ``"paper"`` (the paper's equation
+        audit and reproduction, :class:`PaperReproduction`) is computed only
+        for a study that includes it (:attr:`Study.includes_reproduction`).
 
     Returns
     -------
@@ -629,5 +692,10 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
             progress("optimization", "")
     active = _active(study, params[study.designs[0].name], progress) \
         if study.active is not None and "active" in parts else []
+    paper = None
+    if study.includes_reproduction and "paper" in parts:
+        paper = paper_reproduction(study.vehicle)
+        if progress:
+            progress("paper", "")
     return StudyResult(study, modes, comfort, _comparisons(study, comfort), sweeps, psds, trans, peaks, flex, opt,
-                       active, effect)
+                       active, effect, paper)
