@@ -7,7 +7,9 @@ Usage::
                                    [--workers N | --scheduler ADDRESS]
 
 Parsing and presentation only: the document is built by
-:func:`railride.build_report` from numbers computed in the same run.
+:func:`railride.report.study_report.build_study_report` from the numbers
+:func:`railride.evaluate_study` computes in the same run (the deprecated
+:func:`railride.build_report` is not used).
 """
 
 import sys

@@ -11,6 +11,9 @@ from railride.paper.reproduction import reproduce
 from railride.report.document import REPORT_SECTIONS, build_report
 from railride._errors import ParameterError
 
+# build_report is the deprecated paper report: its warning is asserted once below
+pytestmark = pytest.mark.filterwarnings("ignore:build_report is deprecated:DeprecationWarning")
+
 
 @pytest.fixture(scope="module")
 def quick_report(tmp_path_factory):
@@ -139,3 +142,13 @@ def test_analyses_script_writes_report(tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["sections"] == ["modes"] and out.exists()
+
+
+@pytest.mark.filterwarnings("default")
+def test_build_report_is_deprecated_and_names_its_replacement(tmp_path):
+    out = tmp_path / "d.pdf"
+    with pytest.warns(DeprecationWarning, match=r"build_study_report\(Study\.quick\(params\)") as record:
+        summary = build_report(out, sections=["modes"])
+    assert record[0].filename == __file__            # attributed to the caller (stacklevel 2)
+    assert set(summary) == {"path", "sections", "pages", "figures"} and summary["sections"] == ["modes"]
+    assert out.exists()

@@ -10,6 +10,7 @@ from railride.report.document import build_report
 from railride.report.study_report import build_study_report
 
 pypdf = pytest.importorskip("pypdf")
+pytestmark = pytest.mark.filterwarnings("ignore:build_report is deprecated:DeprecationWarning")
 
 
 def _first_page(path):

@@ -166,6 +166,7 @@ def _pdf_text(path):
             if not line.startswith("Generated ")]
 
 
+@pytest.mark.filterwarnings("ignore:build_report is deprecated:DeprecationWarning")
 def test_report_active_section_through_an_executor_equals_serial(tmp_path, monkeypatch):
     from railride.report import document
 

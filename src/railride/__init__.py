@@ -30,7 +30,8 @@ Active suspension
     actuated_plant, design_controller, evaluate_controller, lqr_gain, h2_lmi_gain
 
 Report
-    build_report, REPORT_SECTIONS
+    build_report (deprecated: railride.report.study_report.build_study_report on Study.quick(params),
+    the report of ``railride report``), REPORT_SECTIONS
 
 Errors (each subclasses a builtin)
     RailrideError, ParameterError, ArgumentTypeError, ModelError, ImproperOutputError, SignalError,

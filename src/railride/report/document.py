@@ -720,7 +720,16 @@ def _title_page(ctx, sections):
 
 def build_report(out_path, params: VehicleParameters | None = None, vehicle_name: str | None = None,
                  sections=None, progress=None, executor=None) -> dict:
-    """Write the PDF report atomically and return a summary.
+    """Write the paper's PDF report atomically and return a summary (deprecated).
+
+    .. deprecated:: 0.2
+        Use the report engine of ``railride report``,
+        :func:`railride.report.study_report.build_study_report` on
+        ``Study.quick(params)``: it evaluates the study in the library
+        (:func:`railride.evaluate_study`, the paper's reproduction included
+        for the paper's vehicle) and only lays the numbers out. This
+        function keeps its signature, sections and return keys for railride
+        0.1 callers and emits a :class:`DeprecationWarning`.
 
     Parameters
     ----------
@@ -748,9 +757,14 @@ def build_report(out_path, params: VehicleParameters | None = None, vehicle_name
         ``"figures"`` (int, number of figures). The numbers the sections
         found stay inside the report (:class:`ReportContext` ``findings``).
     """
+    import warnings
+
     from reportlab.platypus import PageBreak, Paragraph
     from reportlab.platypus.tableofcontents import TableOfContents
 
+    warnings.warn("build_report is deprecated: use build_study_report(Study.quick(params), out_path, ...) "
+                  "(railride.report.study_report), the report of `railride report`", DeprecationWarning,
+                  stacklevel=2)
     path_like("out_path", out_path)
     params = params or VehicleParameters()
     instance_of("params", params, VehicleParameters)

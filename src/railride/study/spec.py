@@ -4,8 +4,8 @@ A study is the unit an engineer thinks in: *this* vehicle, *these* designs
 (named, e.g. ``baseline`` and ``soft-primary``), on *this* track at *these*
 speeds, evaluated at *these* floor points with *these* weightings, and
 optionally an optimization of the longitudinal dampers and active layouts.
-The report (:func:`railride.build_report`) and the CLI
-(``railride report STUDY.toml``) speak in it.
+The report (:func:`railride.report.study_report.build_study_report`) and
+the CLI (``railride report STUDY.toml``) speak in it.
 
 Study file (TOML)::
 
