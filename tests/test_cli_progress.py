@@ -55,3 +55,32 @@ def test_sweep_on_a_terminal_shows_progress(monkeypatch, capsys):
     capsys.readouterr()
     assert rc == 0, term.getvalue()
     assert "sweep" in term.getvalue() and "/2 [" in term.getvalue()
+
+
+def test_report_off_a_terminal_prints_nothing_on_stderr(monkeypatch, capsys, tmp_path):
+    err = io.StringIO()                             # not a TTY
+    monkeypatch.setattr(sys, "stderr", err)
+    rc = main(["report", "--sections", "modes", "--out", str(tmp_path / "r.pdf")])
+    capsys.readouterr()
+    assert rc == 0
+    assert err.getvalue() == ""
+
+
+def test_report_on_a_terminal_advances_one_bar_over_its_stages(monkeypatch, capsys, tmp_path):
+    term = _Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    bars = []
+
+    class Recording(_common.Progress):
+        def __init__(self, *a, **kw):
+            super().__init__(*a, **kw)
+            bars.append(self)
+
+    monkeypatch.setattr(_common, "Progress", Recording)
+    rc = main(["report", "--sections", "modes", "--out", str(tmp_path / "r.pdf")])
+    capsys.readouterr()
+    assert rc == 0
+    # Table 2's quick study: two designs, the speed step, the one section
+    assert [(b.total, b.n) for b in bars] == [(4, 4)]
+    assert "report" in term.getvalue() and "/4 [" in term.getvalue()
+    assert "done (" not in term.getvalue()          # the old hand-written lines are gone

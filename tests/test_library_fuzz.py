@@ -194,8 +194,12 @@ VALID = {
     "plot_weight_map": {"primary": lambda: [0.5, 1.0], "secondary": lambda: [0.5, 1.0],
                         "values": lambda: np.ones((2, 2)), "optimum": lambda: None,
                         "significance_pct": lambda: 1.0, "label": lambda: "x"},
+    # study
+    "progress_steps": {"study": lambda: rr.Study.quick()},
+    "paper_reproduction": {"params": lambda: _ex("params")},
     # report
     "build_study_report": {"study": lambda: None, "out_path": lambda: "never-written.pdf"},
+    "report_steps": {"study": lambda: rr.Study.quick()},
 }
 
 #: Keywords whose default is a number but that are not fuzzed, with the reason.

@@ -39,3 +39,37 @@ def test_report_sections_refused_by_name(tmp_path):
     with pytest.raises(rr.ParameterError, match="unknown section 'bode2'"):
         build_study_report(s, tmp_path / "x.pdf", sections=["bode2"])
     assert not (tmp_path / "x.pdf").exists()
+
+
+def _flexible_active_study():
+    from railride.study.spec import ActiveSpec
+    from railride.vehicle.car_body import CarBody
+
+    v = rr.VehicleParameters().replace(car_body=CarBody([9.0], 0.02))
+    return rr.Study("flexible active", v, "inline", (rr.Design("as given"),),
+                    rr.Case(points=("z_centre_ddot",), speeds_kmh=(120.0,)),
+                    active=ActiveSpec(layouts=("secondary-vertical",), controllers=("skyhook",)))
+
+
+def _pdf_words(path):
+    from pypdf import PdfReader
+
+    return " ".join(" ".join(p.extract_text() for p in PdfReader(str(path)).pages).split())
+
+
+def _count_progress(study, sections, tmp_path):
+    from railride.report.study_report import report_steps
+
+    calls = []
+    build_study_report(study, tmp_path / "c.pdf", sections=sections, progress=calls.append)
+    return report_steps(study, sections), calls
+
+
+def test_report_steps_is_the_number_of_progress_calls(tmp_path):
+    # the flexible study: 1 design + the speed step + 1 skyhook design + 2 sections = 5
+    total, calls = _count_progress(_flexible_active_study(), ["flexibility", "active"], tmp_path)
+    assert total == len(calls) == 5, calls
+    # the paper's vehicle: 2 designs + speed + the paper's reproduction + 2 sections = 6
+    total, calls = _count_progress(rr.Study.quick(), ["modes", "reproduction"], tmp_path)
+    assert total == len(calls) == 6, calls
+    assert "paper" in calls

@@ -49,10 +49,9 @@ def _sections(text):
 
 
 def run(args):
-    import sys
     import time
 
-    from ..report.study_report import build_study_report
+    from ..report.study_report import build_study_report, report_steps
     from ..study.spec import Study, load_study
     from ..vehicle.parameters import VehicleParameters
 
@@ -70,17 +69,20 @@ def run(args):
     else:
         study = Study.quick()
     t0 = time.perf_counter()
-    show = not args.json and sys.stderr.isatty()
+    from ._common import Progress, atomic_outputs
 
-    def progress(name):
-        if show:
-            sys.stderr.write(f"report: {name} done ({time.perf_counter() - t0:.0f} s)\n")
+    # a tqdm bar over the report's stages (evaluation steps and sections); silent with --json or off a terminal
+    bar = Progress(report_steps(study, sections), "report", enabled=not args.json)
 
-    from ._common import atomic_outputs
+    def progress(stage):
+        bar(1, stage)
 
     # staged before the work: an unwritable directory is refused now, not after the report is built
-    with atomic_outputs([(out, "--out", ".pdf")]) as (tmp,), executor_from_args(args) as ex:
-        summary = build_study_report(study, tmp, sections=sections, progress=progress, executor=ex)
+    try:
+        with atomic_outputs([(out, "--out", ".pdf")]) as (tmp,), executor_from_args(args) as ex:
+            summary = build_study_report(study, tmp, sections=sections, progress=progress, executor=ex)
+    finally:
+        bar.done()
     summary["path"] = str(out)
     summary["seconds"] = time.perf_counter() - t0
     if args.json:

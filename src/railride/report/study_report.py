@@ -16,7 +16,7 @@ from ..vehicle.parameters import PARAMETER_INFO
 from ..vehicle.signal_labels import signal_label, weighting_label
 from .document import ReportContext, _esc, _f, _figure, _heading, _p, _provenance, _styles, _table, _write_pdf
 
-__all__ = ["STUDY_SECTIONS", "study_story", "build_study_report"]
+__all__ = ["STUDY_SECTIONS", "study_story", "build_study_report", "report_steps"]
 
 #: Sections of a study report, in order (``--sections`` picks a subset).
 STUDY_SECTIONS = ("assumptions", "vehicle", "modes", "comfort", "resonances", "speed", "flexibility",
@@ -460,6 +460,67 @@ _BUILDERS = {"assumptions": _section_assumptions, "vehicle": _section_vehicle, "
              "optimization": _section_optimization, "active": _section_active, "conclusions": _conclusions}
 
 
+def _chosen(sections, optimization, flexibility, active, paper) -> list:
+    """The sections of a report, in order: those asked for that have content."""
+    has = {"optimization": optimization, "flexibility": flexibility, "active": active, "reproduction": paper}
+    return [x for x in STUDY_SECTIONS if has.get(x, True) and (sections is None or x in sections)]
+
+
+#: The evaluation parts each section needs (the other sections need only the always computed ones).
+_NEEDS = {"comfort": {"comfort", "psd"}, "resonances": {"resonances"}, "speed": {"speed"},
+          "flexibility": {"flexibility"}, "optimization": {"optimization"}, "active": {"active"},
+          "reproduction": {"paper"}}
+
+
+def _check_sections(sections):
+    from .._errors import ParameterError
+
+    if sections is not None:
+        if isinstance(sections, (str, bytes)) or not hasattr(sections, "__iter__"):
+            raise ParameterError(f"sections: expected a list of section names among {', '.join(STUDY_SECTIONS)}, "
+                                 f"got {sections!r:.60}")
+        unknown = [x for x in sections if x not in STUDY_SECTIONS]
+        if unknown or not sections:
+            raise ParameterError(f"sections: unknown section {unknown[0]!r}; expected a comma list of "
+                                 f"{', '.join(STUDY_SECTIONS)}" if unknown else
+                                 f"sections: expected at least one of {', '.join(STUDY_SECTIONS)}")
+
+
+def report_steps(study, sections=None) -> int:
+    """How many times :func:`build_study_report` calls its ``progress`` (a progress bar's total).
+
+    Parameters
+    ----------
+    study : Study or StudyResult
+        As for :func:`build_study_report` (a result is not evaluated again).
+    sections : sequence of str, optional
+        Subset of :data:`STUDY_SECTIONS`.
+
+    Returns
+    -------
+    int
+        The evaluation steps (:func:`railride.study.evaluation.progress_steps`)
+        plus one per section the report will contain.
+    """
+    from ..study.evaluation import StudyResult, progress_steps
+    from ..study.spec import Study
+
+    instance_of("study", study, (Study, StudyResult), "a Study (load_study) or a StudyResult (evaluate_study)")
+    _check_sections(sections)
+    if isinstance(study, StudyResult):
+        r = study
+        return len(_chosen(sections, r.optimization is not None, bool(r.flexibility), bool(r.active),
+                           r.paper is not None))
+    parts = None if sections is None else set().union(*[_NEEDS.get(x, set()) for x in sections])
+    asked = set(_NEEDS) if sections is None else set(sections)
+    flexible = any(p.car_body is not None for p in study.design_parameters().values())
+    active = study.active is not None and bool(study.active.layouts) and bool(study.active.controllers)
+    chosen = _chosen(sections, study.optimization is not None and "optimization" in asked,
+                     flexible and "flexibility" in asked, active and "active" in asked,
+                     study.includes_reproduction and "reproduction" in asked)
+    return progress_steps(study, parts) + len(chosen)
+
+
 def study_story(res, sections=None, progress=None) -> tuple[list, ReportContext, list]:
     """The reportlab story of a study report.
 
@@ -484,12 +545,8 @@ def study_story(res, sections=None, progress=None) -> tuple[list, ReportContext,
 
     instance_of("res", res, StudyResult, "a StudyResult (evaluate_study)")
     s = res.study
-    avail = [x for x in STUDY_SECTIONS
-             if not (x == "optimization" and res.optimization is None)
-             and not (x == "flexibility" and not res.flexibility)
-             and not (x == "active" and not res.active)
-             and not (x == "reproduction" and res.paper is None)]
-    chosen = [x for x in avail if sections is None or x in sections]
+    chosen = _chosen(sections, res.optimization is not None, bool(res.flexibility), bool(res.active),
+                     res.paper is not None)
     from reportlab.lib.units import cm
     from reportlab.platypus import CondPageBreak
 
@@ -541,20 +598,12 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
 
     instance_of("study", study, (Study, StudyResult), "a Study (load_study) or a StudyResult (evaluate_study)")
     path_like("out_path", out_path)
-    if sections is not None:
-        unknown = [x for x in sections if x not in STUDY_SECTIONS]
-        if unknown or not sections:
-            raise ParameterError(f"sections: unknown section {unknown[0]!r}; expected a comma list of "
-                                 f"{', '.join(STUDY_SECTIONS)}" if unknown else
-                                 f"sections: expected at least one of {', '.join(STUDY_SECTIONS)}")
+    _check_sections(sections)
     out_path = Path(out_path)
     parent = out_path.parent if str(out_path.parent) else Path(".")
     if not parent.is_dir():
         raise ParameterError(f"out: directory {str(parent)!r} does not exist")
-    need = {"comfort": {"comfort", "psd"}, "resonances": {"resonances"}, "speed": {"speed"},
-            "flexibility": {"flexibility"},
-            "optimization": {"optimization"}, "active": {"active"}, "reproduction": {"paper"}}
-    parts = None if sections is None else set().union(*[need.get(x, set()) for x in sections])
+    parts = None if sections is None else set().union(*[_NEEDS.get(x, set()) for x in sections])
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,
         parts=parts)

@@ -7,7 +7,7 @@ Layer 4 (uses design, active, paper and below; the report presents a
 from .._lazy import attach
 
 _EXPORTS = {
-    "evaluation": ['ComfortValue', 'DesignComparison', 'ActiveResult', 'FlexibilityResult', 'OptimizationEffect', 'PaperReproduction', 'StudyResult', 'evaluate_study', 'paper_reproduction', 'SPEED_POINTS', 'STUDY_PARTS'],
+    "evaluation": ['ComfortValue', 'DesignComparison', 'ActiveResult', 'FlexibilityResult', 'OptimizationEffect', 'PaperReproduction', 'StudyResult', 'evaluate_study', 'paper_reproduction', 'progress_steps', 'SPEED_POINTS', 'STUDY_PARTS'],
     "spec": ['Design', 'Case', 'OptimizationSpec', 'ActiveSpec', 'Study', 'load_study', 'study_from_dict', 'DEFAULT_POINTS', 'DEFAULT_WEIGHTINGS'],
 }
 

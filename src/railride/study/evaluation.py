@@ -23,7 +23,8 @@ from .._validate import instance_of
 from .spec import Study
 
 __all__ = ["ComfortValue", "DesignComparison", "ActiveResult", "FlexibilityResult", "OptimizationEffect",
-           "PaperReproduction", "StudyResult", "evaluate_study", "paper_reproduction", "SPEED_POINTS", "STUDY_PARTS"]
+           "PaperReproduction", "StudyResult", "evaluate_study", "paper_reproduction",
+           "progress_steps", "SPEED_POINTS", "STUDY_PARTS"]
 
 #: Number of speeds of the ride-over-speed curves.
 SPEED_POINTS = 14
@@ -573,18 +574,17 @@ def _active(study: Study, params, progress) -> list:
     model = HalfVehicle(params, study.formulation)      # rigid or with its car body's bending modes
     out = []
     for layout in spec.layouts:
+        runs = _active_runs(spec, layout)
         try:
             plant = actuated_plant(model, layout)
         except ControllerError as exc:
             out += [ActiveResult(layout, c, None, None, None, None, str(exc)) for c in spec.controllers]
+            for _label, c, _cost in runs:
+                if progress:
+                    progress("active", f"{layout} {c}")
             continue
         shown = ("z_front_ddot", "theta_c_ddot")          # what the report shows
         base = evaluate_controller(passive_design(plant), track, speed, outputs=shown)
-        runs = [(c, c, None) for c in spec.controllers]
-        if "lqr" in spec.controllers and layout == "secondary-vertical":
-            # the LQR's default cost (body accelerations) beside the Sperling-weighted one
-            runs.insert(spec.controllers.index("lqr") + 1, ("lqr (Sperling-weighted cost)", "lqr",
-                                                            "sperling-weighted"))
         for label, c, cost in runs:
             options = {} if cost is None else {"cost": cost}
             try:
@@ -592,13 +592,70 @@ def _active(study: Study, params, progress) -> list:
                                          track, speed, outputs=shown)
             except ControllerError as exc:
                 out.append(ActiveResult(layout, label, None, base, None, None, f"not designed: {exc}"))
-                continue
-            comparison = ActiveComparison(ev, base)
-            out.append(ActiveResult(layout, label, ev, base, comparison.floor_change_pct,
-                                    comparison.pitch_change_pct))
+            else:
+                comparison = ActiveComparison(ev, base)
+                out.append(ActiveResult(layout, label, ev, base, comparison.floor_change_pct,
+                                        comparison.pitch_change_pct))
             if progress:
                 progress("active", f"{layout} {c}")
     return out
+
+
+def _active_runs(spec, layout) -> list:
+    """``(label, controller, cost)`` of each controller design of one actuator layout."""
+    runs = [(c, c, None) for c in spec.controllers]
+    if "lqr" in spec.controllers and layout == "secondary-vertical":
+        # the LQR's default cost (body accelerations) beside the Sperling-weighted one
+        runs.insert(spec.controllers.index("lqr") + 1, ("lqr (Sperling-weighted cost)", "lqr",
+                                                        "sperling-weighted"))
+    return runs
+
+
+def progress_steps(study: Study, parts=None) -> int:
+    """How many times :func:`evaluate_study` calls its ``progress`` for a study.
+
+    Parameters
+    ----------
+    study : Study
+    parts : collection of str, optional
+        As for :func:`evaluate_study`.
+
+    Returns
+    -------
+    int
+        One per design (comfort), one for the ride over speed, one for the
+        optimization, one per active controller design (failed designs
+        included) and one for the paper's reproduction, for the parts that
+        apply to the study.
+    """
+    instance_of("study", study, Study, "a Study (load_study)")
+    parts = _parts(parts)
+    n = len(study.designs) + 1
+    if study.optimization is not None and "optimization" in parts:
+        n += 1
+    if study.active is not None and "active" in parts:
+        n += sum(len(_active_runs(study.active, layout)) for layout in study.active.layouts)
+    if study.includes_reproduction and "paper" in parts:
+        n += 1
+    return n
+
+
+def _parts(parts) -> set:
+    from .._errors import ParameterError
+
+    if parts is not None and (isinstance(parts, (str, bytes)) or not hasattr(parts, "__iter__")):
+        raise ParameterError(f"parts: expected a collection of part names among {', '.join(STUDY_PARTS)}, "
+                             f"got {parts!r:.60}")
+    try:
+        parts = set(STUDY_PARTS if parts is None else parts)
+    except TypeError:
+        raise ParameterError(f"parts: expected a collection of part names among {', '.join(STUDY_PARTS)}, "
+                             f"got {parts!r:.60}") from None
+    unknown = parts - set(STUDY_PARTS)
+    if unknown:
+        raise ParameterError(f"parts: unknown part {sorted(unknown, key=str)[0]!r}; expected among "
+                             f"{', '.join(STUDY_PARTS)}")
+    return parts
 
 
 #: The parts of a study :func:`evaluate_study` can compute.
@@ -632,12 +689,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     from ..comfort.naming import comfort_indices
     from ..vehicle.model import HalfVehicle
 
-    from .._errors import ParameterError
-
-    parts = set(STUDY_PARTS if parts is None else parts)
-    unknown = parts - set(STUDY_PARTS)
-    if unknown:
-        raise ParameterError(f"parts: unknown part {sorted(unknown)[0]!r}; expected among {', '.join(STUDY_PARTS)}")
+    parts = _parts(parts)
     params = study.design_parameters()
     models = {name: HalfVehicle(p, study.formulation) for name, p in params.items()}
     modes = {name: m.modes() for name, m in models.items()}
