@@ -57,6 +57,21 @@ def _pdf_words(path):
     return " ".join(" ".join(p.extract_text() for p in PdfReader(str(path)).pages).split())
 
 
+def test_study_active_section_says_the_plants_carry_the_bending_modes(tmp_path):
+    from railride.active.plants import actuated_plant
+
+    s = _flexible_active_study()
+    # the claim itself: the actuated plant of the flexible body has two more states (one mode)
+    # than the rigid body's
+    flex = actuated_plant(rr.HalfVehicle(s.vehicle), "secondary-vertical")
+    rigid = actuated_plant(rr.HalfVehicle(rr.VehicleParameters()), "secondary-vertical")
+    assert flex.nstates == rigid.nstates + 2
+    out = build_study_report(s, tmp_path / "flex.pdf", sections=["active"])
+    text = _pdf_words(out["path"])
+    assert "The actuated plants include the car body's 1 vertical bending mode(s) (9 Hz)" in text
+    assert "Active suspension" in text
+
+
 def _count_progress(study, sections, tmp_path):
     from railride.report.study_report import report_steps
 

@@ -401,8 +401,13 @@ def _section_active(ctx, res):
            _p(ctx, f"Controllers on the reference design '{_esc(s.designs[0].name)}', each tuned so that its "
                    f"largest actuator force RMS meets {s.active.force_budget_n:g} N on {s.case.tracks[0]} at "
                    f"{s.case.speeds_kmh[0]:g} km/h; changes against the passive vehicle under the same "
-                   "coherent track input."),
-           _table(rows, font_size=7, left_columns=2)]
+                   "coherent track input.")]
+    body = s.vehicle.car_body
+    if body is not None:
+        out.append(_p(ctx, f"The actuated plants include the car body's {body.n_modes} vertical bending mode(s) "
+                           f"({', '.join(f'{f:g}' for f in body.bending_frequencies)} Hz): the controllers are "
+                           "designed and evaluated on the flexible body, passive and active alike."))
+    out.append(_table(rows, font_size=7, left_columns=2))
     out += [_p(ctx, _esc(n), "small") for n in notes]
     return out
 
