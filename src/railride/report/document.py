@@ -158,7 +158,11 @@ def _heading(ctx, text, level=1):
 def _section_model(ctx):
     from ..paper.equation_audit import audit
 
-    a = audit(ctx.params)
+    return _model_pages(ctx, audit(ctx.params))
+
+
+def _model_pages(ctx, a):
+    """The model-and-audit section laid out from an :class:`~railride.paper.equation_audit.Audit`."""
     e = a.effects
     ctx.findings["audit"] = a
     out = [_heading(ctx, "The paper's equations: model and audit"),
@@ -214,13 +218,27 @@ def _section_modes(ctx):
 
 
 def _section_reproduction(ctx):
+    from ..paper.reproduction import reproduce
+
+    return _reproduction_pages(ctx, reproduce(ctx.params), reproduce(ctx.params, formulation="paper",
+                                                                     time_domain=False))
+
+
+def _paper_pages(ctx, paper):
+    """The model-and-audit and reproduction sections laid out from a :class:`~railride.study.PaperReproduction`."""
+    return _model_pages(ctx, paper.audit) + _reproduction_pages(ctx, paper.reproduction, paper.printed)
+
+
+def _reproduction_pages(ctx, r, rp):
+    """The Tables 4 and 5 section laid out from two :class:`~railride.paper.reproduction.Reproduction`.
+
+    ``r``: the energy formulation, simulated from rest; ``rp``: the printed
+    equations, steady state only.
+    """
     import matplotlib.pyplot as plt
 
-    from ..paper.reproduction import reproduce
     from ..plotting.reproduction_plots import plot_ride_index_over_time, plot_time_history
 
-    r = reproduce(ctx.params)
-    rp = reproduce(ctx.params, formulation="paper", time_domain=False)
     ctx.findings["reproduction"] = r
     ctx.findings["reproduction_paper"] = rp
     s = r.settings
@@ -702,7 +720,16 @@ def _title_page(ctx, sections):
 
 def build_report(out_path, params: VehicleParameters | None = None, vehicle_name: str | None = None,
                  sections=None, progress=None, executor=None) -> dict:
-    """Write the PDF report atomically and return a summary.
+    """Write the paper's PDF report atomically and return a summary (deprecated).
+
+    .. deprecated:: 0.2
+        Use the report engine of ``railride report``,
+        :func:`railride.report.study_report.build_study_report` on
+        ``Study.quick(params)``: it evaluates the study in the library
+        (:func:`railride.evaluate_study`, the paper's reproduction included
+        for the paper's vehicle) and only lays the numbers out. This
+        function keeps its signature, sections and return keys for railride
+        0.1 callers and emits a :class:`DeprecationWarning`.
 
     Parameters
     ----------
@@ -730,9 +757,14 @@ def build_report(out_path, params: VehicleParameters | None = None, vehicle_name
         ``"figures"`` (int, number of figures). The numbers the sections
         found stay inside the report (:class:`ReportContext` ``findings``).
     """
+    import warnings
+
     from reportlab.platypus import PageBreak, Paragraph
     from reportlab.platypus.tableofcontents import TableOfContents
 
+    warnings.warn("build_report is deprecated: use build_study_report(Study.quick(params), out_path, ...) "
+                  "(railride.report.study_report), the report of `railride report`", DeprecationWarning,
+                  stacklevel=2)
     path_like("out_path", out_path)
     params = params or VehicleParameters()
     instance_of("params", params, VehicleParameters)
