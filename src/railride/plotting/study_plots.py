@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._docstrings import Snippets
 from .._errors import ArgumentTypeError, ParameterError
 from .._validate import describe, instance_of, real_array, real_number, text
 from ..vehicle.signal_labels import signal_label, weighting_label
@@ -24,6 +25,22 @@ _COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#
             "#7f7f7f", "#bcbd22")
 _LINESTYLES = ("-", "--", "-.", ":")
 _MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+
+
+_doc = Snippets(
+    styles="""
+        styles : dict
+            From :func:`design_styles`.
+        """,
+    ax_7x36="""
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: a new 7 x 3.6 in figure).
+        """,
+    ax_7x34="""
+        ax : matplotlib Axes, optional
+            Axes to draw on (default: a new 7 x 3.4 in figure).
+        """,
+)
 
 
 def _plt():
@@ -106,6 +123,7 @@ def _finish(ax, xlabel, ylabel, title, legend_loc, which="major"):
     _legend(ax, loc=legend_loc)
 
 
+@_doc
 def plot_design_psd(psds: dict, styles: dict, ax=None):
     """Weighted output PSDs of several designs, the range limited to what matters.
 
@@ -113,14 +131,13 @@ def plot_design_psd(psds: dict, styles: dict, ax=None):
     ----------
     psds : dict
         Design name -> OutputPSD.
-    styles : dict
-        From :func:`design_styles`.
-    ax : matplotlib Axes, optional
-        Axes to draw on (default: a new 7 x 3.6 in figure).
+    %(styles)s
+    %(ax_7x36)s
 
     Returns
     -------
     list of Line2D
+        One line per design, labelled with its RMS.
     """
     _per_design("psds", psds, styles)
     ax = _axes(ax, (7, 3.6))
@@ -140,6 +157,7 @@ def plot_design_psd(psds: dict, styles: dict, ax=None):
     return lines
 
 
+@_doc
 def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=None):
     """Magnitude of a frequency response for several designs, resonances marked.
 
@@ -150,14 +168,13 @@ def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=
     peaks : dict
         Design name -> list of Peak (interior maxima only, see
         :func:`railride.analysis.peaks.resonance_peaks`).
-    styles : dict
-        From :func:`design_styles`.
-    ax : matplotlib Axes, optional
-        Axes to draw on (default: a new 7 x 3.6 in figure).
+    %(styles)s
+    %(ax_7x36)s
 
     Returns
     -------
     list of Line2D
+        One magnitude line per design (the peak markers are not returned).
     """
     _per_design("responses", responses, styles)
     instance_of("peaks", peaks, dict, "a dict design -> resonance peaks")
@@ -178,6 +195,7 @@ def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=
     return lines
 
 
+@_doc
 def plot_design_speed(sweeps: dict, styles: dict, index_key: str | None, ax=None):
     """A comfort index (or the RMS) against speed, one curve per design.
 
@@ -185,16 +203,15 @@ def plot_design_speed(sweeps: dict, styles: dict, index_key: str | None, ax=None
     ----------
     sweeps : dict
         Design name -> SpeedSweep.
-    styles : dict
-        From :func:`design_styles`.
+    %(styles)s
     index_key : {"sperling_wz", "paper_pitch_index"} or None
         Plot Eq. (1) under this name, or the RMS when None.
-    ax : matplotlib Axes, optional
-        Axes to draw on (default: a new 7 x 3.4 in figure).
+    %(ax_7x34)s
 
     Returns
     -------
     list of Line2D
+        One line per design.
     """
     _per_design("sweeps", sweeps, styles)
     if index_key is not None:
@@ -289,6 +306,7 @@ def plot_weight_map(primary, secondary, values, optimum: dict | None, significan
     return {"contour": cs, "span_pct": span, "levels": levels}
 
 
+@_doc
 def plot_floor_profile(results: dict, styles: dict, ax=None):
     """Weighted floor RMS along the car, flexible (solid) against rigid (dotted), per design.
 
@@ -296,14 +314,13 @@ def plot_floor_profile(results: dict, styles: dict, ax=None):
     ----------
     results : dict
         Design name -> FlexibilityResult.
-    styles : dict
-        From :func:`design_styles`.
-    ax : matplotlib Axes, optional
-        Axes to draw on (default: a new 7 x 3.4 in figure).
+    %(styles)s
+    %(ax_7x34)s
 
     Returns
     -------
     list of Line2D
+        Two lines per design: flexible, then rigid body.
     """
     _per_design("results", results, styles)
     ax = _axes(ax, (7, 3.4))
