@@ -13,13 +13,26 @@ import os
 
 import numpy as np
 
+from ._docstrings import Snippets
 from ._errors import ArgumentTypeError, ParameterError, SignalError
 
 __all__ = ["complex_array", "complex_number", "describe", "finite_signal", "instance_of", "integer",
-           "is_finite", "path_like", "positive_float", "real_array", "real_number", "sampling_rate", "text"]
+           "is_finite", "path_like", "positive_float", "real_array", "real_number", "sampling_rate", "text",
+           "to_float"]
 
 #: Longest shown value in a message [characters].
 _SHOWN = 40
+
+_doc = Snippets(
+    name="""
+        name : str
+            Field name used in the message.
+        """,
+    error="""
+        error : type
+            Exception class to raise (a railride error).
+        """,
+)
 
 
 def describe(value, limit: int = _SHOWN) -> str:
@@ -78,20 +91,56 @@ def _is_complex(value) -> bool:
         isinstance(value, np.ndarray) and np.iscomplexobj(value))
 
 
+
+def to_float(value, refused, too_large=None) -> float:
+    """``float(value)``, with the caller's error for what ``float()`` refuses.
+
+    Parameters
+    ----------
+    value : object
+        The value to convert.
+    refused : callable
+        Called without arguments for a value ``float()`` refuses (a
+        ``TypeError`` or ``ValueError``); returns the exception to raise.
+    too_large : callable, optional
+        Called for a number too large for a float (an ``OverflowError``,
+        e.g. a 400-digit integer); returns the exception to raise. When
+        None, such a number converts to ``inf`` (for the caller's range
+        check to refuse with its own message).
+
+    Returns
+    -------
+    float
+        ``float(value)``. [unit of ``value``]
+
+    Examples
+    --------
+    >>> to_float(10 ** 400, lambda: ValueError("x"))
+    inf
+    """
+    try:
+        return float(value)
+    except OverflowError:
+        if too_large is None:
+            return math.inf
+        raise too_large() from None
+    except (TypeError, ValueError):
+        raise refused() from None
+
+
+@_doc
 def real_number(name: str, value, unit: str = "", error: type = ParameterError, minimum=None,
                 strict: bool = False, maximum=None, finite: bool = True) -> float:
     """A real number, as a float, optionally bounded.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : object
         The value to check (anything ``float()`` accepts except complex).
     unit : str
         Unit named in the message (may be empty).
-    error : type
-        Exception class to raise (a railride error).
+    %(error)s
     minimum : float, optional
         Smallest accepted value [unit] (exclusive if ``strict``).
     strict : bool
@@ -124,13 +173,9 @@ def real_number(name: str, value, unit: str = "", error: type = ParameterError, 
         want += f"{' and' if minimum is not None else ''} <= {maximum:g}"
     if _is_complex(value) or isinstance(value, (bytes, bytearray)):
         raise error(f"{name}: expected {want}{suffix}, got {describe(value)}")
-    try:
-        v = float(value)
-    except OverflowError:
-        raise error(f"{name}: expected {want}{suffix}, got a number too large for a float "
-                    f"({describe(value)})") from None
-    except (TypeError, ValueError):
-        raise error(f"{name}: expected {want}{suffix}, got {describe(value)}") from None
+    v = to_float(value, lambda: error(f"{name}: expected {want}{suffix}, got {describe(value)}"),
+                 lambda: error(f"{name}: expected {want}{suffix}, got a number too large for a float "
+                               f"({describe(value)})"))
     if (finite and not math.isfinite(v)) or math.isnan(v) \
             or (minimum is not None and (v < minimum or (strict and v == minimum))) \
             or (maximum is not None and v > maximum):
@@ -138,17 +183,16 @@ def real_number(name: str, value, unit: str = "", error: type = ParameterError, 
     return v
 
 
+@_doc
 def complex_number(name: str, value, error: type = ParameterError) -> complex:
     """A finite complex number (a real number is accepted), as a complex.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : object
         The value to check (a number, not a string).
-    error : type
-        Exception class to raise (a railride error).
+    %(error)s
 
     Returns
     -------
@@ -170,19 +214,18 @@ def complex_number(name: str, value, error: type = ParameterError) -> complex:
     return h
 
 
+@_doc
 def integer(name: str, value, minimum=None, maximum=None, error: type = ParameterError) -> int:
     """A whole number (an int, or a float with no fraction), as an int.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : object
         The value to check; ``bool`` is refused.
     minimum, maximum : int, optional
         Accepted range (inclusive).
-    error : type
-        Exception class to raise (a railride error).
+    %(error)s
 
     Returns
     -------
@@ -216,20 +259,19 @@ def integer(name: str, value, minimum=None, maximum=None, error: type = Paramete
     return v
 
 
+@_doc
 def real_array(name: str, value, ndim=None, error: type = ParameterError, finite: bool = True,
                nonempty: bool = True, unit: str = "") -> np.ndarray:
     """An array of real numbers, as floats.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : array_like
         The values; complex, text and ragged nesting are refused.
     ndim : int or tuple of int, optional
         Accepted number(s) of dimensions (any if None).
-    error : type
-        Exception class to raise (a railride error).
+    %(error)s
     finite : bool
         Refuse NaN and infinities (the message gives the first index).
     nonempty : bool
@@ -279,17 +321,16 @@ def real_array(name: str, value, ndim=None, error: type = ParameterError, finite
     return x
 
 
+@_doc
 def complex_array(name: str, value, error: type = ParameterError) -> np.ndarray:
     """An array of numbers (complex allowed), as complex; text and ragged nesting refused.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : array_like
         The values.
-    error : type
-        Exception class to raise (a railride error).
+    %(error)s
 
     Returns
     -------
@@ -311,13 +352,13 @@ def complex_array(name: str, value, error: type = ParameterError) -> np.ndarray:
     return x
 
 
+@_doc
 def instance_of(name: str, value, types, what: str = "", error: type = ArgumentTypeError):
     """``value`` itself if it is an instance of ``types``.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : object
         The value to check.
     types : type or tuple of type
@@ -351,17 +392,16 @@ def instance_of(name: str, value, types, what: str = "", error: type = ArgumentT
     raise error(f"{name}: expected {what}, got {type(value).__name__} {describe(value)}")
 
 
+@_doc
 def text(name: str, value, error: type = ParameterError, what: str = "a name") -> str:
     """``value`` if it is a string, else the railride error ``error``.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : object
-        The value to check.
-    error : type
-        Exception class to raise.
+        The value to check; a ``str`` passes.
+    %(error)s
     what : str
         How the expected string is named in the message.
 
@@ -379,17 +419,17 @@ def text(name: str, value, error: type = ParameterError, what: str = "a name") -
     raise error(f"{name}: expected {what} (a string), got {type(value).__name__} {describe(value)}")
 
 
+@_doc
 def path_like(name: str, value, error: type = ParameterError) -> str | os.PathLike:
     """``value`` if it names a file (a str or path-like without NUL), else ``error``.
 
     Parameters
     ----------
-    name : str
-        Field name used in the message.
+    %(name)s
     value : object
-        The value to check.
-    error : type
-        Exception class to raise.
+        The value to check; a non-empty ``str`` or text :class:`os.PathLike` without a NUL
+        character passes.
+    %(error)s
 
     Returns
     -------
@@ -429,7 +469,7 @@ def positive_float(name: str, value, unit: str = "", error: type = ParameterErro
     Returns
     -------
     float
-        ``float(value)``. [unit]
+        ``float(value)``, finite and > 0. [unit]
 
     Raises
     ------
@@ -444,18 +484,15 @@ def positive_float(name: str, value, unit: str = "", error: type = ParameterErro
     suffix = f" {unit}" if unit else ""
     if _is_complex(value):
         raise error(f"{name}: expected a number > 0{suffix}, got {describe(value)}")
-    try:
-        v = float(value)
-    except OverflowError:
-        raise error(f"{name}: expected a finite number > 0{suffix}, got a number too large for a float "
-                    f"({describe(value)})") from None
-    except (TypeError, ValueError):
-        raise error(f"{name}: expected a number > 0{suffix}, got {describe(value)}") from None
+    v = to_float(value, lambda: error(f"{name}: expected a number > 0{suffix}, got {describe(value)}"),
+                 lambda: error(f"{name}: expected a finite number > 0{suffix}, got a number too large for a "
+                               f"float ({describe(value)})"))
     if not (math.isfinite(v) and v > 0):
         raise error(f"{name}: expected a finite number > 0{suffix}, got {describe(value)}")
     return v
 
 
+@_doc
 def sampling_rate(fs, name: str = "fs") -> float:
     """A sampling rate: a finite number > 0, as a float.
 
@@ -463,8 +500,7 @@ def sampling_rate(fs, name: str = "fs") -> float:
     ----------
     fs : object
         The sampling rate to check. [Hz]
-    name : str
-        Field name used in the message.
+    %(name)s
 
     Returns
     -------
@@ -481,19 +517,18 @@ def sampling_rate(fs, name: str = "fs") -> float:
     >>> sampling_rate(256)
     256.0
     """
+    def refused():
+        return SignalError(f"{name}: got {describe(fs)}; expected a sampling rate in Hz (a positive number)")
+
     if _is_complex(fs):
-        raise SignalError(f"{name}: got {describe(fs)}; expected a sampling rate in Hz (a positive number)")
-    try:
-        value = float(fs)
-    except OverflowError:
-        value = math.inf
-    except (TypeError, ValueError):
-        raise SignalError(f"{name}: got {describe(fs)}; expected a sampling rate in Hz (a positive number)") from None
+        raise refused()
+    value = to_float(fs, refused)
     if not math.isfinite(value) or value <= 0:
         raise SignalError(f"{name}: got {describe(fs)}; expected a finite sampling rate > 0 [Hz]")
     return value
 
 
+@_doc
 def finite_signal(values, name: str = "a_w") -> np.ndarray:
     """A sampled signal: a non-empty 1-D array of finite numbers.
 
@@ -501,8 +536,7 @@ def finite_signal(values, name: str = "a_w") -> np.ndarray:
     ----------
     values : array_like
         The samples. [signal unit]
-    name : str
-        Field name used in the message.
+    %(name)s
 
     Returns
     -------

@@ -157,6 +157,7 @@ def h2_lmi_design(plant: ActuatedPlant, rho: float = 1.0, performance=None,
     Returns
     -------
     ControllerDesign
+        Controller ``"h2-lmi"``: the LMI gain on the design state, ``parameter`` = ``rho``.
 
     Raises
     ------

@@ -36,6 +36,8 @@ def skyhook_design(plant: ActuatedPlant, c_sky: float) -> ControllerDesign:
     Returns
     -------
     ControllerDesign
+        Controller ``"skyhook"``: the gain on the plant state, no design problem,
+        ``parameter`` = ``c_sky``. [N s/m]
 
     Raises
     ------

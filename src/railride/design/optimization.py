@@ -22,13 +22,14 @@ ride index is not convex in the weights (see ``docs/optimization.md``).
 from __future__ import annotations
 
 import math
+from functools import partial
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._errors import OptimizationError, ParameterError
 from .._results import plain
-from .._validate import describe, instance_of, positive_float, real_array
+from .._validate import describe, instance_of, positive_float, real_array, to_float
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
 from ..analysis.affine import COEFFICIENTS, AffineHalfVehicle, coefficient_weights, stage_coefficients
@@ -163,6 +164,10 @@ def parse_bounds(bounds, variables: str = "stage") -> np.ndarray:
     return b
 
 
+def _limit_refused(name, limit) -> OptimizationError:
+    return OptimizationError(f"constraint {name!r}: expected a number as limit, got {limit!r}")
+
+
 def parse_constraints(constraints) -> dict[str, float]:
     """Validate constraints: ``{measure: limit}`` or ``["name=limit", ...]``.
 
@@ -200,17 +205,11 @@ def parse_constraints(constraints) -> dict[str, float]:
             try:
                 items.append((name.strip(), float(value)))
             except ValueError:
-                raise OptimizationError(
-                    f"constraint {name.strip()!r}: expected a number as limit, got {value!r}") from None
+                raise _limit_refused(name.strip(), value) from None
     out = {}
     for name, limit in items:
         m = _measure(name, "constraint")
-        try:
-            limit = float(limit)
-        except OverflowError:
-            limit = math.inf
-        except (TypeError, ValueError):
-            raise OptimizationError(f"constraint {name!r}: expected a number as limit, got {limit!r}") from None
+        limit = to_float(limit, partial(_limit_refused, name, limit))
         if not (math.isfinite(limit) and limit > 0):
             raise OptimizationError(
                 f"constraint {name!r}: expected a finite limit > 0 {m.unit}, got {limit!r}")

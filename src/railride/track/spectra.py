@@ -48,7 +48,7 @@ import numpy as np
 from .._errors import TrackError
 from .._results import plain
 from .._textio import parse_number, shorten
-from .._validate import describe, is_finite, path_like, real_number
+from .._validate import describe, is_finite, path_like, real_number, to_float
 from ..vehicle.parameters import VehicleParameters
 
 __all__ = [
@@ -103,14 +103,12 @@ def speed_ms(speed_kmh) -> float:
     float
         Speed. [m/s]
     """
+    def refused():
+        return TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}")
+
     if isinstance(speed_kmh, (complex, np.complexfloating)):
-        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}")
-    try:
-        v = float(speed_kmh)
-    except OverflowError:
-        v = math.inf
-    except (TypeError, ValueError):
-        raise TrackError(f"speed_kmh: expected a finite speed > 0 km/h, got {describe(speed_kmh)}") from None
+        raise refused()
+    v = to_float(speed_kmh, refused)
     if not math.isfinite(v) or v <= 0.0 or v > MAX_SPEED_KMH:
         raise TrackError(f"speed_kmh: expected a finite speed > 0 and <= {MAX_SPEED_KMH:g} km/h, got {v:g}")
     if v / 3.6 < sys.float_info.min:
