@@ -59,6 +59,8 @@ from .._lti import second_order_realization, sine_steady_state
 from .._validate import describe, instance_of, positive_float, real_number
 from ..vehicle.suspension import WHEEL_INPUTS
 from ._spectral import check_grid, integration_grid, psd_variance
+from ._batch_linalg import exceeds as _exceeds, modal_inputs as _modal_inputs, solve_each as _solve_each
+from ._batch_linalg import left_eigenvectors as _left_eigenvectors  # noqa: F401 (the tests check it here)
 from .affine import AffineHalfVehicle
 from .residue import _branch_residues, _conjugate_closed, _filter_fractions, _residue_terms, _weighting_fractions, _weighting_gain
 
@@ -116,7 +118,6 @@ _UNSEEN_TOL = 1e-12
 _RESIDUE_CHUNK = 1024
 
 
-
 # --------------------------------------------------------------------- cases
 @dataclass(frozen=True)
 class SineCase:
@@ -148,7 +149,6 @@ class SineCase:
                 "amplitude": self.amplitude, "wheel": self.wheel}
 
 
-
 @dataclass(frozen=True)
 class TrackCase:
     """Coherent four-wheel random track input (exact wheelbase delays).
@@ -172,7 +172,6 @@ class TrackCase:
         return {"case": "track", "track": self.track, "speed_kmh": self.speed_kmh}
 
 
-
 def _as_case(case, **kw):
     if isinstance(case, (SineCase, TrackCase)):
         return case
@@ -181,7 +180,6 @@ def _as_case(case, **kw):
     if case == "track":
         return TrackCase(**{k: v for k, v in kw.items() if k in ("track", "speed_kmh")})
     raise ParameterError(f"case: expected one of {', '.join(CASES)}, got {case!r}")
-
 
 
 # -------------------------------------------------------------- evaluator
@@ -202,116 +200,6 @@ def _signal_list(signals):
     if not out:
         raise ModelError("signals: expected at least one (output, weighting) pair, got none")
     return out
-
-
-
-def _inverse_each(V):
-    """Batched inverse; a singular matrix gives NaN instead of stopping the batch."""
-    try:
-        return np.linalg.inv(V)
-    except np.linalg.LinAlgError:
-        out = np.full_like(V, np.nan)
-        for i in range(V.shape[0]):
-            try:
-                out[i] = np.linalg.inv(V[i])
-            except np.linalg.LinAlgError:
-                pass
-        return out
-
-
-
-def _left_eigenvectors(A, lam, V):
-    """``V^-1`` of ``A = [[0, I], [-K, -C]]`` (unit masses) from its right eigenvectors.
-
-    Where ``K`` and ``C`` are symmetric (every design of the Lagrange
-    assembly, mass-normalised), ``P(lambda) = lambda^2 + lambda C + K`` is
-    symmetric, so with ``v_k = [x_k; lambda_k x_k]`` the left eigenvector is
-    ``y_k = [(lambda_k + C) x_k; x_k]`` and row ``k`` of ``V^-1`` is
-    ``y_k^T / (y_k^T v_k)``, ``y_k^T v_k = x_k^T C x_k + 2 lambda_k x_k^T
-    x_k`` (no inversion). A (nearly) defective eigenvalue makes that
-    denominator (nearly) zero: ``V^-1`` and the caller's ``cond(V)`` estimate
-    become huge or infinite and the design falls back. Unsymmetric blocks
-    (formulation ``"paper"``) are inverted (:func:`_inverse_each`).
-    """
-    m = A.shape[1] // 2
-    K, C = -A[:, m:, :m], -A[:, m:, m:]
-    if not _symmetric_pair(K, C):
-        return _inverse_each(V)
-    X = V[:, :m, :]                                                   # (G, m, 2m)
-    CX = C @ X
-    Y = CX + X * lam[:, None, :]                                      # (lambda_k + C) x_k
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
-        Vi = np.concatenate([Y, X], axis=1) / d[:, None, :]          # column k: y_k / d_k
-    return np.swapaxes(Vi, 1, 2)
-
-
-
-def _exceeds(S, shift):
-    """Where the symmetric ``S`` (G, n, n) has ``lambda_min(S) > shift``: a Cholesky factor of ``S - shift I``.
-
-    Vectorised over the designs (one column step per degree of freedom; no
-    LAPACK call, which would stop the batch at the first failure). The
-    factorisation is backward stable: a success means ``lambda_min(S) >=
-    shift - c n eps |S|`` with a small constant ``c``; a failure (or a
-    design that is not positive definite) means only "not shown".
-    """
-    g, n = S.shape[:2]
-    L = np.zeros_like(S)
-    ok = np.ones(g, dtype=bool)
-    for j in range(n):
-        row = L[:, j, :j]
-        d = S[:, j, j] - shift - np.einsum("gi,gi->g", row, row)
-        ok &= d > 0
-        ljj = np.sqrt(np.where(d > 0, d, 1.0))
-        L[:, j, j] = ljj
-        if j + 1 < n:
-            L[:, j + 1:, j] = (S[:, j + 1:, j] - np.einsum("gki,gi->gk", L[:, j + 1:, :j], row)) / ljj[:, None]
-    return ok
-
-
-
-def _symmetric_pair(K, C) -> bool:
-    """True if every design's ``K`` and ``C`` (G, m, m) are symmetric to 1e-13 of their largest entry."""
-    scale = np.maximum(np.abs(K).max(axis=(1, 2)), np.abs(C).max(axis=(1, 2)))
-    asym = np.maximum(np.abs(K - np.swapaxes(K, 1, 2)).max(axis=(1, 2)),
-                      np.abs(C - np.swapaxes(C, 1, 2)).max(axis=(1, 2)))
-    return bool(np.all(asym <= 1e-13 * scale))
-
-
-
-def _modal_inputs(A, B, lam, V):
-    """The modal input matrix ``(V^-1 B)^T`` and ``|V^-1|_F^2`` of ``A = [[0, I], [-K, -C]]``.
-
-    As :func:`_left_eigenvectors` (same formula, same fallback to an
-    inverse for unsymmetric blocks), without forming ``V^-1``: with ``Z``
-    the matrix of columns ``y_k`` and ``d_k = y_k^T v_k``, ``(V^-1 B)^T =
-    (B^T Z) / d`` and ``|V^-1|_F^2 = sum_k |y_k|^2 / |d_k|^2``.
-
-    Returns
-    -------
-    VB : numpy.ndarray
-        Shape (G, k, 2m) for ``B`` of shape (G, 2m, k); non-finite entries
-        (a defective eigenvalue) replaced by finite ones.
-    nvi : numpy.ndarray
-        ``|V^-1|_F^2``, shape (G,); ``inf`` or ``nan`` for a defective eigenvalue.
-    """
-    m = A.shape[1] // 2
-    K, C = -A[:, m:, :m], -A[:, m:, m:]
-    if not _symmetric_pair(K, C):
-        Vi = _inverse_each(V)
-        with np.errstate(over="ignore", invalid="ignore"):
-            nvi = np.einsum("gij,gij->g", Vi, Vi.conj()).real
-        return np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2), nvi
-    X = V[:, :m, :]                                                   # (G, m, 2m)
-    CX = C @ X
-    Z = np.concatenate([CX + X * lam[:, None, :], X], axis=1)        # column k: y_k
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
-        VB = (np.swapaxes(B, 1, 2) @ Z) / d[:, None, :]
-        nvi = ((Z.real ** 2 + Z.imag ** 2).sum(axis=1) / (d.real ** 2 + d.imag ** 2)).sum(axis=1)
-    return np.nan_to_num(VB), nvi
-
 
 
 class ResponseEvaluator:
@@ -921,23 +809,8 @@ class ResponseEvaluator:
         return np.moveaxis(out, 0, -1)
 
 
-
 def _evaluate_chunk(evaluator: ResponseEvaluator, theta):
     """Top-level (picklable) worker: one chunk of designs."""
     return evaluator._rms_chunk(theta)
 
 
-
-def _solve_each(Z, B):
-    """Batched solve; a singular system gives inf instead of stopping the batch."""
-    try:
-        return np.linalg.solve(Z, B)
-    except np.linalg.LinAlgError:
-        out = np.empty(np.broadcast_shapes(Z.shape[:-1], B.shape[:-2] + (Z.shape[-1],)) + B.shape[-1:],
-                       dtype=np.result_type(Z, B))
-        for i in range(Z.shape[0]):
-            try:
-                out[i] = np.linalg.solve(Z[i], B[i])
-            except np.linalg.LinAlgError:
-                out[i] = np.inf
-        return out

@@ -1,6 +1,6 @@
 """Pareto fronts of the damper problem: ride index against another measure.
 
-The front is read off a brute-force grid of :class:`~railride.design.optimization.DamperProblem`
+The front is read off a brute-force grid of :class:`~railride.design.damper_problem.DamperProblem`
 (:func:`~railride.design.optimization.grid_search`): exact on the grid.
 """
 
@@ -12,7 +12,8 @@ import numpy as np
 
 from .._errors import OptimizationError
 from .._results import plain
-from .optimization import DamperProblem, GridEvaluation, _measure, grid_search
+from .damper_problem import DamperProblem, _measure
+from .optimization import GridEvaluation, grid_search
 
 __all__ = ["ParetoFront", "pareto_front"]
 
@@ -74,7 +75,8 @@ class ParetoFront:
     @property
     def index_label(self) -> str:
         """What the front's ``ride_index`` is, by its honest name: Eq. (1) on the objective's RMS. [-]"""
-        from .optimization import MEASURES, _index_key
+        from .damper_problem import MEASURES
+        from .optimization import _index_key
 
         m = MEASURES.get(self.objective)
         key = _index_key(m.outputs[0], m.weighting, m.unit) if m is not None else None
