@@ -25,16 +25,32 @@ def test_readme_has_command_lines():
     assert {"modes", "ride", "bode", "evaluate", "report", "sweep", "optimize", "lqr"} <= commands
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("line", _command_lines())
-def test_readme_line_runs_as_pasted(line, tmp_path):
-    if not RAILRIDE.exists():
-        pytest.skip("the railride console script is not installed next to this interpreter")
+def _run(line, workdir):
     argv = shlex.split(line, comments=True)
     argv[0] = str(RAILRIDE)
-    (tmp_path / "out").mkdir()
-    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    (workdir / "out").mkdir()
+    (workdir / "examples").symlink_to(ROOT / "examples")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    r = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=600, env=env)
+    return subprocess.run(argv, cwd=workdir, capture_output=True, text=True, timeout=600, env=env)
+
+
+@pytest.fixture(scope="module")
+def readme_runs(tmp_path_factory):
+    """Every line run once, two at a time (each in its own fresh folder): the lines are
+    independent processes, and a 2-core machine runs two of them in the time of one."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    if not RAILRIDE.exists():
+        pytest.skip("the railride console script is not installed next to this interpreter")
+    lines = _command_lines()
+    dirs = [tmp_path_factory.mktemp("readme") for _ in lines]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(zip(lines, pool.map(_run, lines, dirs)))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("line", _command_lines())
+def test_readme_line_runs_as_pasted(line, readme_runs):
+    r = readme_runs[line]
     assert r.returncode == 0, f"{line}\n{r.stderr}"
     assert "Traceback" not in r.stderr
