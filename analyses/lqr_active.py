@@ -53,7 +53,7 @@ def _label(controller, options):
     return controller + "".join(f" q_d={v:g}" for k, v in options.items() if k == "deflection_weight")
 
 
-def run(track, speed_kmh, budget):
+def run(track, speed_kmh, budget, progress=None):
     model = HalfVehicle()
     rows, designs, diagnosis = [], {}, {}
     for layout, controllers in CASES:
@@ -67,7 +67,8 @@ def run(track, speed_kmh, budget):
             label = _label(c, options)
             designs[(layout, label)] = d
             rows.append((layout, label, evaluate_controller(d, track, speed_kmh), base, d))
-            print(f"  designed {layout} {label}", file=sys.stderr)
+            if progress is not None:
+                progress(1, f"{layout} {label}")
         if layout == "secondary-vertical":
             diagnosis = _diagnose(designs, layout, track, speed_kmh)
     return rows, designs, diagnosis
@@ -119,10 +120,19 @@ def main(argv=None):
     ap.add_argument("--track", default="erri-low")
     ap.add_argument("--speed", type=float, default=120.0)
     ap.add_argument("--max-force-rms", type=float, default=3000.0)
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent.parent / "reports" / "figures"
+                                          / "active_transmissibility.png"),
+                    help="closed-loop transmissibility figure (default reports/figures/active_transmissibility.png)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    rows, designs, diagnosis = run(args.track, args.speed, args.max_force_rms)
-    fig_path = Path(__file__).resolve().parent.parent / "reports" / "figures" / "active_transmissibility.png"
+    from railride.cli._common import Progress
+
+    bar = Progress(sum(len(c) for _, c in CASES), "lqr_active", enabled=not args.json)
+    try:
+        rows, designs, diagnosis = run(args.track, args.speed, args.max_force_rms, progress=bar)
+    finally:
+        bar.done()
+    fig_path = Path(args.out)
     plot(designs, args.speed, fig_path)
     table = []
     for layout, label, ev, base, d in rows:
