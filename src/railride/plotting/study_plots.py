@@ -184,8 +184,9 @@ def plot_design_transmissibility(responses: dict, peaks: dict, styles: dict, ax=
         (ln,) = ax.loglog(r.frequency_hz, r.magnitude, color=st["color"], ls=st["linestyle"], lw=1.3, label=name)
         lines.append(ln)
         for pk in peaks.get(name, [])[:3]:
-            ax.plot([pk.frequency_hz], [pk.magnitude], marker=st["marker"], ms=5, color=st["color"],
-                    ls="none")
+            # on the curve drawn (the peaks may come from another input, e.g. one wheel)
+            ax.plot([pk.frequency_hz], [np.interp(pk.frequency_hz, r.frequency_hz, r.magnitude)],
+                    marker=st["marker"], ms=5, color=st["color"], ls="none")
     r0 = next(iter(responses.values()))
     ax.set_xlim(r0.frequency_hz[0], r0.frequency_hz[-1])
     src = "coherent track input" if r0.input == "track" else f"wheel input {r0.input}"

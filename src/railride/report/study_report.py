@@ -170,16 +170,18 @@ def _section_resonances(ctx, res):
     items = list(res.transmissibility.items())
     out = [_heading(ctx, "Resonances"),
            _p(ctx, f"Frequency responses from the coherent four-wheel track input at {s.case.speeds_kmh[0]:g} km/h "
-                   "(the wheelbase filtering included). Peaks are interior local maxima of the magnitude with a "
-                   "prominence of at least 0.5 dB; the ends of the frequency range are never called peaks.")]
+                   "(the wheelbase filtering included). The resonances are the interior local maxima, with a "
+                   "prominence of at least 0.5 dB, of the response to the leading wheel z_w1 alone: the coherent "
+                   "response also has the lobes of the wheelbase and bogie-spacing filtering, which are not "
+                   "resonances of the vehicle; the ends of the frequency range are never called peaks.")]
     fig, axes = plt.subplots(len(items), 1, figsize=(7.2, 3.0 * len(items)))
     axes = np.atleast_1d(axes)
     for ax, (o, by) in zip(axes, items):
         plot_design_transmissibility(by, res.peaks[o], styles, ax=ax)
     fig.tight_layout()
     out.append(_figure(ctx, fig, "Transmissibility from the track to the responses, one curve per design; "
-                                 "markers at the resonance peaks.", width_cm=15.5))
-    rows = [["response", "design", "resonance peaks (frequency: magnitude)"]]
+                                 "markers at the vehicle's resonances (from the response to wheel z_w1 alone).", width_cm=15.5))
+    rows = [["response", "design", "resonances (frequency: |H| to wheel z_w1)"]]
     for o, by in res.peaks.items():
         for name, pk in by.items():
             rows.append([signal_label(o, unit=False), name,

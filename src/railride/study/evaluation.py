@@ -412,7 +412,10 @@ class StudyResult:
         ``output`` -> {design: Transmissibility} from the coherent track
         input at the first speed.
     peaks : dict
-        ``output`` -> {design: list of Peak}: interior resonance peaks.
+        ``output`` -> {design: list of Peak}: the resonances, interior peaks of
+        the response to the leading wheel ``z_w1`` alone (the coherent track
+        response adds the lobes of the wheelbase filtering, which are not
+        resonances).
     flexibility : dict
         For a vehicle with car-body bending modes: design ->
         :class:`FlexibilityResult` (the floor along the car and the centre
@@ -727,8 +730,12 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     outputs = list(dict.fromkeys([first[0], *[p[0] for p in pitch]])) if "resonances" in parts else []
     trans = {o: {name: transmissibility(m, o, "track", frequency_hz=f, speed_kmh=speed, label=name)
                  for name, m in models.items()} for o in outputs}
-    peaks = {o: {name: resonance_peaks(r.frequency_hz, r.magnitude) for name, r in by.items()}
-             for o, by in trans.items()}
+    # The vehicle's resonances: peaks of the response to the leading wheel alone. The coherent
+    # track response adds the lobes of the wheelbase and bogie-spacing filtering (at 200 km/h
+    # well above 10 Hz, and taller than the body modes), which are not resonances.
+    peaks = {o: {name: (lambda r: resonance_peaks(r.frequency_hz, r.magnitude))(
+                 transmissibility(m, o, "z_w1", frequency_hz=f, label=name))
+                 for name, m in models.items()} for o in outputs}
     flex = _flexibility(study, params, models, speeds, parts) if "flexibility" in parts else {}
     opt = effect = None
     if study.optimization is not None and "optimization" in parts:
