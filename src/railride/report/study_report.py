@@ -185,7 +185,8 @@ def _section_resonances(ctx, res):
     for o, by in res.peaks.items():
         for name, pk in by.items():
             rows.append([signal_label(o, unit=False), name,
-                         "; ".join(f"{p.frequency_hz:.2f} Hz: {p.magnitude:.3g}" for p in pk[:4]) or "none"])
+                         "; ".join(f"{p.frequency_hz:.2f} Hz: {p.magnitude:.3g}" for p in pk[:4])
+                         or "no peak of 0.5 dB prominence (the natural frequencies: Modes)"])
     out.append(_table(rows, font_size=7, left_columns=3))
     return out
 
