@@ -10,8 +10,7 @@ delegates to it.
 The instances come from small real computations (the fixture table
 :data:`BUILDERS`), so a ``to_dict`` that leaks a numpy array or a NaN, or a
 ``__str__`` that breaks on real numbers, fails here. A public dataclass that
-is neither in the table nor listed as an input/specification type (or as
-pending on another branch) fails :func:`test_every_public_dataclass_is_classified`,
+is neither in the table nor listed as an input/specification type fails :func:`test_every_public_dataclass_is_classified`,
 so a new result cannot skip the convention.
 """
 
@@ -53,15 +52,6 @@ NOT_RESULTS = {
     "ReportContext": "layout state of the paper report",
     "DesignProblem": "active-suspension problem definition", "ActuatedPlant": "active-suspension plant",
 }
-
-#: Results whose module is being reworked on another branch (the active-suspension
-#: package and the study evaluation): their class-level gaps are reported as
-#: expected failures; a class whose gaps are gone fails, so that it moves to
-#: :data:`BUILDERS`.
-PENDING: set = set()
-#: Results of the study evaluation (another branch) that meet the class-level
-#: convention; their instances need a whole study evaluation (tests/test_study.py).
-ELSEWHERE: set = set()
 
 #: Fields that ``to_dict`` deliberately gives in another form or leaves out.
 TO_DICT_FORM = {
@@ -367,7 +357,7 @@ def _instance(name):
 
 # ------------------------------------------------------------------ the checks
 def test_every_public_dataclass_is_classified():
-    unclassified = sorted(set(PUBLIC) - set(BUILDERS) - set(NOT_RESULTS) - PENDING - ELSEWHERE)
+    unclassified = sorted(set(PUBLIC) - set(BUILDERS) - set(NOT_RESULTS))
     assert not unclassified, f"public dataclasses without a fixture or a reason: {unclassified}"
     assert set(BUILDERS) <= set(PUBLIC), sorted(set(BUILDERS) - set(PUBLIC))
     assert len(BUILDERS) >= 20                                  # the table itself is not empty
@@ -448,19 +438,3 @@ def test_plain_turns_non_finite_numbers_into_null():
     out = plain({"a": np.array([1.0, np.nan, -np.inf]), "b": (np.int64(2), np.bool_(True)), 3: 1 + 2j})
     assert out == {"a": [1.0, None, None], "b": [2, True], "3": {"real": 1.0, "imag": 2.0}}
     json.dumps(out, allow_nan=False)
-
-
-@pytest.mark.parametrize("name", sorted(PENDING & set(PUBLIC)))
-def test_pending_results_gaps_are_known(name):
-    """Classes on another branch: the gaps are listed, not failed (remove from PENDING once fixed)."""
-    cls = PUBLIC[name]
-    gaps = []
-    if not cls.__dataclass_params__.frozen:
-        gaps.append("not frozen")
-    if not hasattr(cls, "to_dict"):
-        gaps.append("no to_dict")
-    if cls.__str__ is object.__str__ or "__str__" not in {k for c in cls.__mro__[:-1] for k in vars(c)}:
-        gaps.append("no __str__")
-    if not gaps:
-        pytest.fail(f"{name} has no class-level gap now: move it to BUILDERS with a fixture")
-    pytest.xfail(f"{name}: " + ", ".join(gaps))
