@@ -6,17 +6,20 @@ Usage::
 
 Coherent ERRI-low at 120 km/h, exact residue engine
 (:class:`railride.analysis.batch.ResponseEvaluator`, ``method="residue"``),
-random stage weights U(0.05, 3) on the rigid-body car (the growth with the
-flexible car body's bending modes: ``bench_track.py``, rigid, 1 and 3 modes
-side by side). Measured:
+random stage weights U(0.05, 3) on the rigid-body car. Measured:
 
 1. wall time against the number of designs (serial, and 2 processes with
    the default 1024-design chunks),
 2. wall time against the number of outputs evaluated together (4096
    designs, serial),
+3. serial time per design against the number of car-body bending modes
+   (0, 1, 2, 3, 5: 9, 25, 45, 70, 100 Hz, 2 % damping), for the body pitch
+   ``theta_c_ddot`` and the centre floor ``z_centre_ddot`` (which sees the
+   symmetric bending modes; ``bench_track.py`` gives the side-by-side rates
+   with their verdicts),
 
 each beside the reference per-design python-control loop
-(:mod:`_reference`) timed in the same run, and a two-panel figure (log-log).
+(:mod:`_reference`) timed in the same run, and a three-panel figure.
 Every time is the best of ``--repeats`` runs after a warm-up.
 """
 
@@ -33,7 +36,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _reference import REFERENCE_US, reference_us_per_design  # noqa: E402
 
-from railride.analysis.affine import stage_coefficients  # noqa: E402
+from railride.analysis.affine import AffineHalfVehicle, stage_coefficients  # noqa: E402
 from railride.analysis.batch import ResponseEvaluator, TrackCase  # noqa: E402
 
 OUTPUTS = ("theta_c_ddot", "z_c_ddot", "z_front_ddot", "z_rear_ddot", "z_b1_ddot", "theta_b1_ddot",
@@ -77,6 +80,23 @@ def main(argv=None) -> int:
         ev = ResponseEvaluator(list(OUTPUTS[:k]), case, ev1.model, method="residue")
         ev.rms(theta[:64])
         by_outputs.append(_best(lambda ev=ev: ev.rms(theta[:n_out]), args.repeats))
+    from railride.vehicle.car_body import CarBody
+    from railride.vehicle.parameters import VehicleParameters
+
+    modes = [0, 1, 2, 3, 5]
+    freqs = (9.0, 25.0, 45.0, 70.0, 100.0)
+    n_bend = 2048 if not args.quick else 512
+    by_modes = {"theta_c_ddot": [], "z_centre_ddot": []}
+    for k in modes:
+        p = VehicleParameters()
+        if k:
+            p = p.replace(car_body=CarBody(bending_frequencies=list(freqs[:k]), bending_damping=0.02))
+        am = AffineHalfVehicle(p)
+        th = stage_coefficients(am.base, rng.uniform(0.05, 3, n_bend), rng.uniform(0.05, 3, n_bend))
+        for sig in by_modes:
+            ev = ResponseEvaluator([sig], case, am, method="residue")
+            ev.rms(th[:64])
+            by_modes[sig].append(1e6 * _best(lambda ev=ev, th=th: ev.rms(th), args.repeats) / n_bend)
     ref_after = reference_us_per_design()
     ref = 0.5 * (ref_before + ref_after)
 
@@ -93,7 +113,10 @@ def main(argv=None) -> int:
     for k, t in zip(counts, by_outputs):
         print(f"{k:8d}{t:10.3f}{t / k:12.3f}")
     print(f"  {counts[-1]} outputs cost {by_outputs[-1] / by_outputs[0]:.2f} x one output")
-    print("bending modes of the car body: benchmarks/bench_track.py (rigid, 1 and 3 modes side by side)")
+    print(f"time per design against car-body bending modes ({n_bend} designs, serial) [us]")
+    print(f"{'modes':>8}" + "".join(f"{sig:>16}" for sig in by_modes))
+    for i, k in enumerate(modes):
+        print(f"{k:8d}" + "".join(f"{by_modes[sig][i]:16.1f}" for sig in by_modes))
 
     import matplotlib
 
@@ -102,7 +125,7 @@ def main(argv=None) -> int:
 
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 4))
     a1.loglog(sizes, serial, "o-", label="serial")
     a1.loglog(sizes, pooled, "s-", label="2 processes")
     a1.loglog(sizes, [s * ref / 1e6 for s in sizes], "k:", label="python-control loop (reference)")
@@ -117,6 +140,14 @@ def main(argv=None) -> int:
     a2.set_ylim(bottom=0)
     a2.set_title(f"time against outputs ({n_out} designs, serial)", fontsize=10)
     a2.grid(True, lw=0.3)
+    for sig, mk in zip(by_modes, ("o-", "s--")):
+        a3.plot(modes, by_modes[sig], mk, label=sig)
+    a3.set_xlabel("car-body bending modes")
+    a3.set_ylabel("serial time per design [us]")
+    a3.set_ylim(bottom=0)
+    a3.set_title(f"time against bending modes ({n_bend} designs)", fontsize=10)
+    a3.grid(True, lw=0.3)
+    a3.legend(fontsize=8)
     fig.suptitle(f"Track sweep, ERRI-low 120 km/h, residue engine; reference loop {ref:.0f} us/design here",
                  fontsize=10)
     fig.tight_layout()
