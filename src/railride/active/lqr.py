@@ -91,8 +91,29 @@ def lqr_gain(A, B, Q, R, N=None):
     try:
         K, P, _ = control.lqr(A, B, Q, R, N)
     except Exception as exc:  # scipy/slycot raise various types
-        raise ControllerError(f"weights: the Riccati equation has no stabilizing solution ({exc})") from None
+        # The Schur reordering of the Hamiltonian fails for badly scaled states (a flexible car
+        # body's modal coordinates beside bogie displacements: entries over ~10 decades). Solve
+        # the same problem in diagonally balanced coordinates x = T x_s (scipy's matrix_balance,
+        # powers of 2, so T is exact) and transform back: K = K_s T^-1, P = T^-T P_s T^-1.
+        try:
+            K, P = _lqr_balanced(A, B, Q, R, N)
+        except Exception:
+            raise ControllerError(f"weights: the Riccati equation has no stabilizing solution ({exc})") from None
     return np.asarray(K), np.asarray(P)
+
+
+def _lqr_balanced(A, B, Q, R, N):
+    """:func:`control.lqr` in the coordinates that balance ``A`` (a fallback for ill-scaled states)."""
+    import scipy.linalg
+
+    _, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
+    T, Ti = np.diag(scale), np.diag(1.0 / scale)
+    Ks, Ps, _ = control.lqr(Ti @ A @ T, Ti @ B, T.T @ Q @ T, R, T.T @ N)
+    K, P = np.asarray(Ks) @ Ti, Ti.T @ np.asarray(Ps) @ Ti
+    cl = np.linalg.eigvals(A - B @ K)
+    if not np.all(cl.real < 0):
+        raise ControllerError("the balanced solution does not stabilize")
+    return K, (P + P.T) / 2
 
 
 
