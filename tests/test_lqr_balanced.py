@@ -50,7 +50,7 @@ def test_balanced_solution_equals_the_direct_one_where_that_works():
 
 def test_lqr_where_the_direct_solve_fails():
     A, B, Q, R, N = _problem([20.0], rho=1e-7)      # found by a scan of rho: scipy's reordering fails here
-    with pytest.raises(Exception):
+    with pytest.raises(ValueError, match="Reordering"):
         control.lqr(A, B, Q, R, N)
     K, P = lqr_gain(A, B, Q, R, N)
     assert np.all(np.linalg.eigvals(A - B @ K).real < 0)
