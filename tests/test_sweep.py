@@ -542,25 +542,6 @@ def test_residue_sum_over_half_the_poles_equals_the_full_sum():
     np.testing.assert_allclose(bound_half, bound_full, rtol=1e-12)
 
 
-def test_left_eigenvectors_invert_the_eigenvector_matrix():
-    # V^-1 from the symmetric quadratic problem's left eigenvectors equals numpy's inverse of V
-    # (random symmetric positive K, C; tolerance 1e-10 of |V^-1|: the conditioning of V).
-    from railride.analysis.batch import _left_eigenvectors
-
-    rng = np.random.default_rng(5)
-    X = rng.normal(size=(6, 5, 5))
-    K = X @ np.swapaxes(X, 1, 2) * 50 + 5 * np.eye(5)
-    Y = rng.normal(size=(6, 5, 5))
-    C = Y @ np.swapaxes(Y, 1, 2)
-    A = np.zeros((6, 10, 10))
-    A[:, :5, 5:], A[:, 5:, :5], A[:, 5:, 5:] = np.eye(5), -K, -C
-    lam, V = np.linalg.eig(A)
-    Vi = _left_eigenvectors(A, lam, V)
-    ref = np.linalg.inv(V)
-    assert np.abs(Vi - ref).max() <= 1e-10 * np.abs(ref).max()
-    assert np.abs(Vi @ V - np.eye(10)).max() <= 1e-10
-
-
 def test_modal_inputs_equal_the_inverse_of_the_eigenvectors():
     # (V^-1 B)^T and |V^-1|_F^2 without forming V^-1 equal numpy's inverse of V
     # (random symmetric positive K, C, random B; tolerance 1e-10: the conditioning of V).

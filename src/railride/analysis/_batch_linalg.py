@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["exceeds", "inverse_each", "left_eigenvectors", "modal_inputs", "solve_each", "symmetric_pair"]
+__all__ = ["exceeds", "inverse_each", "modal_inputs", "solve_each", "symmetric_pair"]
 
 def inverse_each(V):
     """Batched inverse; a singular matrix gives NaN instead of stopping the batch."""
@@ -25,32 +25,6 @@ def inverse_each(V):
             except np.linalg.LinAlgError:
                 pass
         return out
-
-
-def left_eigenvectors(A, lam, V):
-    """``V^-1`` of ``A = [[0, I], [-K, -C]]`` (unit masses) from its right eigenvectors.
-
-    Where ``K`` and ``C`` are symmetric (every design of the Lagrange
-    assembly, mass-normalised), ``P(lambda) = lambda^2 + lambda C + K`` is
-    symmetric, so with ``v_k = [x_k; lambda_k x_k]`` the left eigenvector is
-    ``y_k = [(lambda_k + C) x_k; x_k]`` and row ``k`` of ``V^-1`` is
-    ``y_k^T / (y_k^T v_k)``, ``y_k^T v_k = x_k^T C x_k + 2 lambda_k x_k^T
-    x_k`` (no inversion). A (nearly) defective eigenvalue makes that
-    denominator (nearly) zero: ``V^-1`` and the caller's ``cond(V)`` estimate
-    become huge or infinite and the design falls back. Unsymmetric blocks
-    (formulation ``"paper"``) are inverted (:func:`inverse_each`).
-    """
-    m = A.shape[1] // 2
-    K, C = -A[:, m:, :m], -A[:, m:, m:]
-    if not symmetric_pair(K, C):
-        return inverse_each(V)
-    X = V[:, :m, :]                                                   # (G, m, 2m)
-    CX = C @ X
-    Y = CX + X * lam[:, None, :]                                      # (lambda_k + C) x_k
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        d = np.einsum("gik,gik->gk", X, CX) + 2 * lam * np.einsum("gik,gik->gk", X, X)
-        Vi = np.concatenate([Y, X], axis=1) / d[:, None, :]          # column k: y_k / d_k
-    return np.swapaxes(Vi, 1, 2)
 
 
 def exceeds(S, shift):
@@ -87,10 +61,17 @@ def symmetric_pair(K, C) -> bool:
 def modal_inputs(A, B, lam, V):
     """The modal input matrix ``(V^-1 B)^T`` and ``|V^-1|_F^2`` of ``A = [[0, I], [-K, -C]]``.
 
-    As :func:`left_eigenvectors` (same formula, same fallback to an
-    inverse for unsymmetric blocks), without forming ``V^-1``: with ``Z``
-    the matrix of columns ``y_k`` and ``d_k = y_k^T v_k``, ``(V^-1 B)^T =
-    (B^T Z) / d`` and ``|V^-1|_F^2 = sum_k |y_k|^2 / |d_k|^2``.
+    Where ``K`` and ``C`` are symmetric (every design of the Lagrange
+    assembly, mass-normalised), ``P(lambda) = lambda^2 + lambda C + K`` is
+    symmetric, so with ``v_k = [x_k; lambda_k x_k]`` the left eigenvector is
+    ``y_k = [(lambda_k + C) x_k; x_k]`` and row ``k`` of ``V^-1`` is
+    ``y_k^T / d_k``, ``d_k = y_k^T v_k = x_k^T C x_k + 2 lambda_k x_k^T x_k``.
+    So, without forming ``V^-1``, with ``Z`` the matrix of columns ``y_k``:
+    ``(V^-1 B)^T = (B^T Z) / d`` and ``|V^-1|_F^2 = sum_k |y_k|^2 / |d_k|^2``.
+    A (nearly) defective eigenvalue makes ``d_k`` (nearly) zero: the norm
+    becomes huge or infinite and the caller's ``cond(V)`` estimate sends
+    the design to its fallback. Unsymmetric blocks (formulation
+    ``"paper"``) are inverted (:func:`inverse_each`).
 
     Returns
     -------

@@ -60,7 +60,6 @@ from .._validate import describe, instance_of, positive_float, real_number
 from ..vehicle.suspension import WHEEL_INPUTS
 from ._spectral import check_grid, integration_grid, psd_variance
 from ._batch_linalg import exceeds as _exceeds, modal_inputs as _modal_inputs, solve_each as _solve_each
-from ._batch_linalg import left_eigenvectors as _left_eigenvectors  # noqa: F401 (the tests check it here)
 from .affine import AffineHalfVehicle
 from .residue import _branch_residues, _conjugate_closed, _filter_fractions, _residue_terms, _weighting_fractions, _weighting_gain
 
