@@ -187,8 +187,8 @@ def test_signal_while_writing_leaves_no_temporary(tmp_path, sig):
 
 # A later campaign: refusals must name the user's flag and print plain numbers.
 @pytest.mark.parametrize("argv, expected", [
-    (["optimize", "--min-k1x", "-1"], "--min-k1x: got -1"),
-    (["optimize", "--max-damper-force", "0"], "--max-damper-force: got 0"),
+    (["optimize", "--min-k1x", "-1"], "--min-k1x: expected a finite number >= 0 N/m, got -1"),
+    (["optimize", "--max-damper-force", "0"], "--max-damper-force: expected a finite number > 0 N, got 0"),
     (["weighting", "Wk", "--frequency", "-1"], "--frequency: got -1"),
 ])
 def test_refusals_name_the_users_flag(capsys, argv, expected):

@@ -91,12 +91,12 @@ def run(args):
         grid_points = 41 if args.variables == "stage" else 9
     if pareto and grid_points < 2:
         raise OptimizationError(f"grid: the Pareto fronts need a grid of >= 2 points per variable, got {grid_points}")
-    import math
+    from .._validate import real_number
 
-    for flag, value, lowest in (("--min-k1x", args.min_k1x, "0 N/m (>= 0)"), ("--min-k2x", args.min_k2x, "0 N/m (>= 0)"),
-                                ("--max-damper-force", args.max_damper_force, "0 N (> 0)")):
-        if value is not None and (not math.isfinite(value) or value < 0 or (flag == "--max-damper-force" and value == 0)):
-            raise OptimizationError(f"{flag}: got {value:g}; expected a finite value above {lowest}")
+    for flag, value, unit, strict in (("--min-k1x", args.min_k1x, "N/m", False), ("--min-k2x", args.min_k2x, "N/m", False),
+                                      ("--max-damper-force", args.max_damper_force, "N", True)):
+        if value is not None:
+            real_number(flag, value, unit, OptimizationError, minimum=0.0, strict=strict)
     constraints = list(args.constraints)
     if args.max_damper_force is not None:
         constraints.append(f"damper-force={args.max_damper_force!r}")
