@@ -91,6 +91,7 @@ def test_cli_simulate_without_weighting_has_no_comfort(tmp_path, capsys):
     (["--weighting", "Wb", "--fs", "200"], "--fs 200: --weighting Wb needs at least 500 Hz"),
     (["--weighting", "Wx"], "--weighting: unknown name 'Wx'"),
     (["--weighting", "Wb", "--start", "9.5"], "--start 9.5"),
+    (["--weighting", "none", "--fs", "100"], "--fs 100: --weighting none needs at least 200 Hz (for Sperling's W_z"),
 ])
 def test_cli_simulate_weighting_refused(tmp_path, capsys, argv, match):
     out = tmp_path / "s.csv"

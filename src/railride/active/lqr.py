@@ -104,8 +104,6 @@ def lqr_gain(A, B, Q, R, N=None):
 
 def _lqr_balanced(A, B, Q, R, N):
     """:func:`control.lqr` in the coordinates that balance ``A`` (a fallback for ill-scaled states)."""
-    import scipy.linalg
-
     _, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
     T, Ti = np.diag(scale), np.diag(1.0 / scale)
     Ks, Ps, _ = control.lqr(Ti @ A @ T, Ti @ B, T.T @ Q @ T, R, T.T @ N)

@@ -13,7 +13,7 @@ _EXPORTS = {
     "peaks": ['Peak', 'resonance_peaks'],
     "random_response": ['RIDE_METHODS', 'coherent_input', 'integration_grid', 'integrate_psd', 'wheel_response', 'coherent_response', 'track_response_rms', 'ride_metric', 'RideMetric', 'output_psd', 'OutputPSD', 'speed_sweep', 'SpeedSweep'],
     "residue": ['residue_variance'],
-    "time_simulation": ['SimulationResult', 'simulate', 'simulate_system', 'sine_input', 'ACCELERATION_OUTPUTS', 'time_vector', 'check_sampling', 'MAX_SAMPLES', 'MIN_SAMPLES_PER_PERIOD', 'track_input'],
+    "time_simulation": ['SimulationResult', 'simulate', 'simulate_system', 'sine_input', 'ACCELERATION_OUTPUTS', 'time_vector', 'check_sampling', 'MAX_SAMPLES', 'MIN_SAMPLES_PER_PERIOD', 'track_input', 'TRACK_RAMP_S'],
 }
 
 __getattr__, __dir__, __all__ = attach(__name__, _EXPORTS)

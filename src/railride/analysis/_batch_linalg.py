@@ -28,7 +28,9 @@ def inverse_each(V):
 
 
 def exceeds(S, shift):
-    """Where the symmetric ``S`` (G, n, n) has ``lambda_min(S) > shift``: a Cholesky factor of ``S - shift I``.
+    """Boolean mask (G,) of the designs whose symmetric ``S`` (G, n, n) has ``lambda_min(S) > shift``.
+
+    Shown by a Cholesky factorisation of ``S - shift I``.
 
     Vectorised over the designs (one column step per degree of freedom; no
     LAPACK call, which would stop the batch at the first failure). The

@@ -26,7 +26,8 @@ from ..vehicle.model import HalfVehicle
 from ..vehicle.suspension import DOFS, WHEEL_INPUTS
 
 __all__ = ["SimulationResult", "simulate", "simulate_system", "sine_input", "ACCELERATION_OUTPUTS",
-           "time_vector", "check_sampling", "MAX_SAMPLES", "MIN_SAMPLES_PER_PERIOD", "track_input"]
+           "time_vector", "check_sampling", "MAX_SAMPLES", "MIN_SAMPLES_PER_PERIOD", "track_input",
+           "TRACK_RAMP_S"]
 
 #: Largest number of samples a simulation accepts (about 100 MB per output row set).
 MAX_SAMPLES = 2_000_000
@@ -34,6 +35,10 @@ MAX_SAMPLES = 2_000_000
 #: Samples per period of the input a simulation needs: the first-order hold of a sine then errs
 #: by (2 pi / 20)^2 / 12 = 0.8 % at most and a sampled peak by 1 - cos(pi / 20) = 1.2 % at most.
 MIN_SAMPLES_PER_PERIOD = 20
+
+#: Default fade-in of a track input (:func:`track_input`), the part of a record a comfort
+#: evaluation skips by default. [s]
+TRACK_RAMP_S = 2.0
 
 #: The nine DOF accelerations, in model order, then the floor accelerations.
 ACCELERATION_OUTPUTS = tuple(f"{d}_ddot" for d in DOFS) + ("z_front_ddot", "z_centre_ddot", "z_rear_ddot")
@@ -105,8 +110,9 @@ class SimulationResult:
         weighting : str or None
             Weighting name; None or ``"none"``: unweighted.
         start_s : float
-            Skip the record before this time (start-up transient, the fade-in of
-            a track input), >= 0 and at least 1 s before the end. [s]
+            Skip the record before this time from its first sample (start-up
+            transient, the fade-in of a track input, :data:`TRACK_RAMP_S`),
+            >= 0 and at least 1 s before the end. [s]
 
         Returns
         -------
@@ -120,16 +126,18 @@ class SimulationResult:
         """
         from ..comfort.record import evaluate_channel
 
-        unit = self.units[self.outputs.index(name)] if name in self.outputs else None
         samples = self[name]
-        if unit is None or unit.split(" ")[0] != "m/s^2":
+        unit = self.units[self.outputs.index(name)]
+        if unit.split(" ")[0] != "m/s^2":
             raise SignalError(f"output {name!r}: a {unit} output; the time-domain comfort metrics apply to "
                               f"translational accelerations in m/s^2")
-        start = real_number("start_s", start_s, "s", SignalError, finite=False)
-        if not np.isfinite(start) or start < 0.0 or start > self.t[-1] - 1.0:
-            raise SignalError(f"start_s = {start_s!r}: expected 0 <= start_s <= {self.t[-1] - 1.0:g} s "
-                              f"(at least 1 s of the {self.t[-1]:g} s record left to evaluate)")
-        return evaluate_channel(samples, self.fs_hz, weighting, channel=name, start_s=start)
+        return evaluate_channel(samples, self.fs_hz, weighting, channel=name, start_s=start_s)
+
+    @property
+    def comfort_outputs(self) -> tuple:
+        """The translational car-body and floor accelerations (what :meth:`evaluate` is for; not the bogies')."""
+        return tuple(o for o, u in zip(self.outputs, self.units)
+                     if u.split(" ")[0] == "m/s^2" and not o.startswith(("z_b", "x_b")))
 
     def to_dict(self) -> dict:
         """Plain data (JSON-ready): ``t`` [s], and per output its samples and unit."""
@@ -209,9 +217,6 @@ def time_vector(duration_s: float, fs_hz: float) -> np.ndarray:
                              f"samples; expected at most {MAX_SAMPLES} (shorten the duration or lower the "
                              f"sampling rate)")
     n = int(round(duration_s * fs_hz)) + 1
-    if n > MAX_SAMPLES:
-        raise ParameterError(f"duration_s: {duration_s!r} s at fs_hz {fs_hz!r} Hz gives {n} samples; expected at "
-                             f"most {MAX_SAMPLES} (shorten the duration or lower the sampling rate)")
     if n < 3:
         raise ParameterError(f"duration_s: {duration_s!r} s at fs_hz {fs_hz!r} Hz gives {n} samples; expected at least 3")
     return np.arange(n) / float(fs_hz)
@@ -263,7 +268,7 @@ def sine_input(t, amplitude: float = 0.01, frequency_hz: float = 1.0):
     return amplitude * np.sin(w * t), amplitude * w * np.cos(w * t)
 
 
-def track_input(params, track, speed_kmh: float, t, seed=None, ramp_s: float = 2.0) -> dict:
+def track_input(params, track, speed_kmh: float, t, seed=None, ramp_s: float = TRACK_RAMP_S) -> dict:
     """Wheel displacements from a random profile of a track spectrum, for :func:`simulate`.
 
     The four wheels follow one profile (wheel ``i`` at ``V t - s_i``, see
@@ -435,4 +440,7 @@ def simulate(model: HalfVehicle, t, wheel_inputs: dict, wheel_velocities: dict |
     outputs = list(outputs)
     sys = model.statespace(inputs=names, outputs=outputs, input_form="velocity")
     y = simulate_system(sys, t, vel)
+    if not np.all(np.isfinite(y)):
+        raise ParameterError("the response overflowed (non-finite accelerations); expected vehicle "
+                             "parameters and inputs of realistic magnitude")
     return SimulationResult(t, y, tuple(outputs), tuple(model.output_unit(o) for o in outputs))

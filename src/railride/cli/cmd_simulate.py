@@ -45,12 +45,6 @@ def register(sub):
     p.set_defaults(func=run)
 
 
-def _car_body_accelerations(res):
-    """The translational car-body and floor accelerations of a result (not the bogies': nobody sits there)."""
-    return [o for o, u in zip(res.outputs, res.units)
-            if u.split(" ")[0] == "m/s^2" and not o.startswith(("z_b", "x_b"))]
-
-
 def _check_comfort_options(args):
     """Refuse a bad --weighting/--start before any work; returns the start time [s] or None."""
     from .._errors import ParameterError, RailrideError
@@ -59,16 +53,20 @@ def _check_comfort_options(args):
         if args.start_s is not None:
             raise ParameterError("--start: only with --weighting (the comfort metrics it starts)")
         return None
-    if args.weighting is not None:
-        from ..comfort.digital import minimum_sampling_rate
+    from ..analysis.time_simulation import TRACK_RAMP_S
+    from ..comfort.digital import minimum_sampling_rate
 
-        try:
-            need = minimum_sampling_rate(args.weighting)
-        except RailrideError as exc:  # "weighting: unknown name ..." -> the user's flag
-            raise ParameterError(f"--{exc}") from None
-        if args.fs_hz < need:
-            raise ParameterError(f"--fs {args.fs_hz:g}: --weighting {args.weighting} needs at least {need:g} Hz")
-    start = args.start_s if args.start_s is not None else (2.0 if args.input == "track" else 0.0)
+    # the evaluation weights by --weighting and, for Sperling's W_z, by sperling-vertical
+    try:
+        own = minimum_sampling_rate(args.weighting) if args.weighting is not None else 0.0
+    except RailrideError as exc:  # "weighting: unknown name ..." -> the user's flag
+        raise ParameterError(f"--{exc}") from None
+    sperling = minimum_sampling_rate("sperling-vertical")
+    if args.fs_hz < max(own, sperling):
+        why = "" if own >= sperling else " (for Sperling's W_z of the record)"
+        raise ParameterError(f"--fs {args.fs_hz:g}: --weighting {args.weighting or 'none'} needs at least "
+                             f"{max(own, sperling):g} Hz{why}")
+    start = args.start_s if args.start_s is not None else (TRACK_RAMP_S if args.input == "track" else 0.0)
     if not 0.0 <= start <= args.duration_s - 1.0:
         raise ParameterError(f"--start {start:g}: expected 0 <= S <= --duration - 1 = {args.duration_s - 1.0:g} s "
                              f"(the metrics need at least 1 s of record)")
@@ -101,13 +99,9 @@ def run(args):
             wheels = track_input(model.params, load_track(args.track), args.speed_kmh, t, seed=args.seed)
             res = simulate(model, t, wheels, outputs=ACCELERATION_OUTPUTS)
             title = f"track {args.track} at {args.speed_kmh:g} km/h (seed {args.seed})"
-        import numpy as np
-
-        if not np.all(np.isfinite(res.y)):
-            from .._errors import ParameterError
-
-            raise ParameterError("the response overflowed (non-finite accelerations); expected vehicle "
-                                 "parameters and inputs of realistic magnitude")
+        # inside the atomic block: a failing evaluation commits no file
+        comfort = ({} if start_s is None else
+                   {o: res.evaluate(o, args.weighting, start_s) for o in res.comfort_outputs})
         res.to_csv(tmps[0])
         if args.plot:
             import matplotlib.pyplot as plt
@@ -126,9 +120,7 @@ def run(args):
                   if args.input == "sine" else
                   {"track": args.track, "speed_kmh": args.speed_kmh, "seed": args.seed}),
                "max_abs": {o: res.max_abs(o) for o in res.outputs}}
-    comfort = {}
     if start_s is not None:
-        comfort = {o: res.evaluate(o, args.weighting, start_s) for o in _car_body_accelerations(res)}
         summary["comfort"] = {"weighting": args.weighting or "none", "start_s": start_s,
                               "outputs": {o: e.to_dict() for o, e in comfort.items()}}
     if args.json:

@@ -214,14 +214,15 @@ def evaluate_channel(samples, fs_hz: float, weighting: str | None = "Wk", remove
     x, mean, std = _channel_stats(samples, remove_mean)
     start_s = real_number("start_s", start_s, "s", SignalError, minimum=0.0)
     first = int(round(start_s * fs_hz))
+    duration = (x.size - first) / fs_hz
+    if duration < MTVV_INTEGRATION_S:
+        left = f" from start_s = {start_s:g} s" if first else ""
+        raise SignalError(f"record lasts {max(duration, 0.0):g} s{left}; expected at least "
+                          f"{MTVV_INTEGRATION_S:g} s (the MTVV integration time)")
     if first:
         _, mean, std = _channel_stats(np.asarray(samples, dtype=float)[first:], False)
         if remove_mean:
             x = np.asarray(samples, dtype=float) - mean
-    duration = (x.size - first) / fs_hz
-    if duration < MTVV_INTEGRATION_S:
-        raise SignalError(f"record lasts {duration:g} s; expected at least {MTVV_INTEGRATION_S:g} s "
-                          f"(the MTVV integration time)")
     if weighting is None or str(weighting).lower() == "none":
         name, a_w = "none", x
     else:

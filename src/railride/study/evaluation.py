@@ -366,14 +366,13 @@ def _optimization_effect(study, opt, executor=None) -> OptimizationEffect:
                               float(study.significance_pct))
 
 
-def _flexibility(study, params, models, speeds, parts) -> dict:
+def _flexibility(study, params, models, speeds) -> dict:
     from ..analysis.random_response import speed_sweep, track_response_rms
     from ..vehicle.model import HalfVehicle
 
     out = {}
     track, speed = study.case.tracks[0], study.case.speeds_kmh[0]
-    ws = [w for w in study.case.weightings if w.startswith("sperling")] or ["sperling-vertical"]
-    w = None if ws[0] == "none" else ws[0]
+    w = next((x for x in study.case.weightings if x.startswith("sperling")), "sperling-vertical")
     for name, p in params.items():
         body = p.car_body
         if body is None:
@@ -733,10 +732,11 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     # The vehicle's resonances: peaks of the response to the leading wheel alone. The coherent
     # track response adds the lobes of the wheelbase and bogie-spacing filtering (at 200 km/h
     # well above 10 Hz, and taller than the body modes), which are not resonances.
-    peaks = {o: {name: (lambda r: resonance_peaks(r.frequency_hz, r.magnitude))(
-                 transmissibility(m, o, "z_w1", frequency_hz=f, label=name))
-                 for name, m in models.items()} for o in outputs}
-    flex = _flexibility(study, params, models, speeds, parts) if "flexibility" in parts else {}
+    wheel = {o: {name: transmissibility(m, o, "z_w1", frequency_hz=f, label=name) for name, m in models.items()}
+             for o in outputs}
+    peaks = {o: {name: resonance_peaks(r.frequency_hz, r.magnitude) for name, r in by.items()}
+             for o, by in wheel.items()}
+    flex = _flexibility(study, params, models, speeds) if "flexibility" in parts else {}
     opt = effect = None
     if study.optimization is not None and "optimization" in parts:
         from ..design.optimization import optimize_dampers
