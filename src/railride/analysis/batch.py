@@ -59,7 +59,8 @@ from .._lti import second_order_realization, sine_steady_state
 from .._validate import describe, instance_of, positive_float, real_number
 from ..vehicle.suspension import WHEEL_INPUTS
 from ._spectral import check_grid, integration_grid, psd_variance
-from ._batch_linalg import exceeds as _exceeds, modal_inputs as _modal_inputs, solve_each as _solve_each
+from ._batch_linalg import exceeds as _exceeds, inverse_each as _inverse_each, modal_inputs as _modal_inputs
+from ._batch_linalg import solve_each as _solve_each
 from .affine import AffineHalfVehicle
 from .residue import _branch_residues, _conjugate_closed, _filter_fractions, _residue_terms, _weighting_fractions, _weighting_gain
 
@@ -770,12 +771,7 @@ class ResponseEvaluator:
         k = len(self.outputs)
         H = np.empty((n, k, 4, s.size), dtype=complex)                          # per-wheel responses
         lam, V = np.linalg.eig(A)
-        Vi = np.full_like(V, np.nan)
-        for i in range(n):      # inverse per design: an exactly singular V must not stop the chunk
-            try:
-                Vi[i] = np.linalg.inv(V[i])
-            except np.linalg.LinAlgError:
-                pass
+        Vi = _inverse_each(V)   # an exactly singular V gives NaN for its design, not a stopped chunk
         with np.errstate(over="ignore", invalid="ignore"):     # defective V: cond is inf
             cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vi, axis=(1, 2))
         good = np.isfinite(cond) & (cond < self.cond_limit)

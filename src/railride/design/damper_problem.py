@@ -23,7 +23,7 @@ import numpy as np
 
 from .._errors import OptimizationError, ParameterError
 from .._results import plain
-from .._validate import describe, real_array, to_float
+from .._validate import describe, real_array, real_number, to_float
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
 from ..analysis.affine import COEFFICIENTS, AffineHalfVehicle, coefficient_weights, stage_coefficients
@@ -346,12 +346,7 @@ class DamperProblem:
         for key, limit in min_stiffness.items():
             if key not in allowed:
                 raise OptimizationError(f"min_stiffness {key!r}: unknown; expected one of {', '.join(allowed)}")
-            try:
-                limit = float(limit)
-            except (TypeError, ValueError):
-                raise OptimizationError(f"min_stiffness {key}: expected a number [N/m], got {limit!r}") from None
-            if not (math.isfinite(limit) and limit >= 0):
-                raise OptimizationError(f"min_stiffness {key}: expected a finite stiffness >= 0 N/m, got {limit!r}")
+            limit = real_number(f"min_stiffness {key}", limit, "N/m", OptimizationError, minimum=0.0)
             out[key] = limit
             if limit == 0:
                 continue
