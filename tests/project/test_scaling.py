@@ -77,9 +77,13 @@ def test_scheduler_equals_serial_exactly(capsys, cluster):
     assert on_dask == serial
 
 
-def test_deprecated_dask_flag_is_the_scheduler(capsys, cluster):
-    argv = ["sweep", "--primary", "0:3:5", "--secondary", "0:3:5", "--json"]
-    assert _json(capsys, argv + ["--dask", cluster.scheduler_address]) == _json(capsys, argv)
+@pytest.mark.parametrize("command", [["sweep"], ["optimize"]])
+def test_no_dask_alias_of_scheduler(capsys, command):
+    # railride has no release and keeps no aliases: --scheduler is the one spelling
+    with pytest.raises(SystemExit) as exc:
+        main(command + ["--dask", "tcp://127.0.0.1:8786"])
+    assert exc.value.code == 2
+    assert "unrecognized arguments: --dask" in capsys.readouterr().err
 
 
 def test_one_worker_is_serial():

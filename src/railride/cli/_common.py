@@ -654,7 +654,7 @@ def case_from_args(args):
     return TrackCase(args.track, args.speed_kmh)
 
 
-def add_executor_options(p, what: str = "the designs", deprecated_dask: bool = True):
+def add_executor_options(p, what: str = "the designs"):
     """Add ``--workers N`` and ``--scheduler ADDRESS`` (mutually exclusive) to a parser.
 
     Parameters
@@ -663,9 +663,6 @@ def add_executor_options(p, what: str = "the designs", deprecated_dask: bool = T
         The parser.
     what : str, optional
         What is distributed, for the help text.
-    deprecated_dask : bool, optional
-        Also accept ``--dask ADDRESS``, the deprecated spelling of
-        ``--scheduler`` (``sweep`` and ``optimize``).
 
     Returns
     -------
@@ -680,16 +677,12 @@ def add_executor_options(p, what: str = "the designs", deprecated_dask: bool = T
 
     g.add_argument("--scheduler", metavar="ADDRESS", type=scheduler_address,
                    help=f"evaluate {what} on a running dask.distributed scheduler, e.g. tcp://HOST:8786")
-    if deprecated_dask:
-        g.add_argument("--dask", dest="scheduler", metavar="ADDRESS", type=scheduler_address,
-                       help="deprecated spelling of --scheduler")
     return g
 
 
 def executor_from_args(args):
     """The executor of ``--workers``/``--scheduler`` as a context manager (it yields None: serial).
 
-    ``--dask ADDRESS`` is the deprecated spelling of ``--scheduler ADDRESS``.
     The executor itself is built by :func:`railride._executors.executor`.
     """
     from .._executors import executor

@@ -27,8 +27,7 @@ def register(sub):
     p.add_argument("--source", metavar="DIR",
                    help="also write the report's editable Typst source (report.typ) and its figures to DIR, "
                         "created if needed; `typst compile report.typ` there gives the same PDF")
-    add_executor_options(p, "the study's designs, active designs and optimization grid check",
-                         deprecated_dask=False)
+    add_executor_options(p, "the study's designs, active designs and optimization grid check")
     add_json_option(p)
     p.set_defaults(func=run)
 
