@@ -40,9 +40,20 @@ def plain(obj):
     """
     if isinstance(obj, dict):
         return {str(k): plain(v) for k, v in obj.items()}
+    if type(obj) is list and all(type(v) is float for v in obj):      # fast path: a row of floats
+        return list(obj) if all(map(math.isfinite, obj)) else [v if math.isfinite(v) else None for v in obj]
     if isinstance(obj, (list, tuple)):
         return [plain(v) for v in obj]
     if isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "biu":                 # tolist() gives Python bools and ints
+            return obj.tolist()
+        if obj.dtype.kind == "f":                   # Python floats, non-finite ones None
+            finite = np.isfinite(obj)
+            if finite.all():
+                return obj.tolist()
+            values = obj.astype(object)
+            values[~finite] = None
+            return values.tolist()
         return plain(obj.tolist())
     if isinstance(obj, (bool, np.bool_)):
         return bool(obj)
