@@ -19,7 +19,9 @@ Imports nothing of the numerical stack; dask is imported only for a scheduler.
 from __future__ import annotations
 
 import contextlib
+import itertools
 import os
+import pickle
 import re
 import signal
 import socket
@@ -29,7 +31,7 @@ from concurrent.futures import Executor
 from ._errors import ParameterError
 
 __all__ = ["executor", "usable_cpus", "executor_workers", "one_blas_thread", "SCHEDULER_TIMEOUT_S",
-           "BLAS_THREAD_VARIABLES", "scheduler_address"]
+           "BLAS_THREAD_VARIABLES", "scheduler_address", "map_chunks"]
 
 #: How long to wait for a dask scheduler to answer. [s]
 SCHEDULER_TIMEOUT_S = 10.0
@@ -81,6 +83,74 @@ class _OneBlasThread(Executor):
 
     def shutdown(self, wait=True, **kwargs):
         return self._inner.shutdown(wait=wait, **kwargs)
+
+
+#: Objects the chunks of :func:`map_chunks` were sent with, in a worker process: token -> object
+#: (the last few; a long-lived dask worker keeps no more).
+_SHARED: dict = {}
+_SHARED_KEEP = 4
+_TOKENS = itertools.count()
+
+
+def _shared_call(token, payload, method, chunk):
+    """Top-level (picklable) task of :func:`map_chunks`: ``obj.method(chunk)``, the object unpickled once
+    per process (its caches stay warm from one chunk to the next, as in the serial run)."""
+    obj = _SHARED.get(token)
+    if obj is None:
+        obj = pickle.loads(payload)
+        while len(_SHARED) >= _SHARED_KEEP:
+            _SHARED.pop(next(iter(_SHARED)))
+        _SHARED[token] = obj
+    return getattr(obj, method)(chunk)
+
+
+def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) -> list:
+    """``[obj.method(c) for c in chunks]``, the chunks run on ``executor``.
+
+    One task per chunk, submitted in order: the workers take the next
+    chunk as they finish one, so a worker held up (e.g. by a chunk that
+    needs a slower fallback, or by an import only it needs) takes fewer
+    chunks, and the tail is one chunk long. ``obj`` is pickled once; each
+    worker process unpickles it once, at its first chunk, and keeps it for
+    the rest, so that what ``obj`` caches on its first chunk (as the
+    serial loop's object does) is computed once per worker, not per
+    chunk. The chunks are those of the serial loop, so the results are
+    the same.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor
+        Where the chunks run.
+    obj : object
+        A picklable object with the method.
+    method : str
+        The name of the method applied to each chunk.
+    chunks : sequence
+        The chunks, in order.
+    progress : callable, optional
+        Called with ``sizes[i]`` (default 1) as chunk ``i`` is collected, in order.
+    sizes : sequence of int, optional
+        What each chunk counts for ``progress``.
+
+    Returns
+    -------
+    list
+        The results, in the order of ``chunks``.
+    """
+    token = f"{os.getpid()}-{next(_TOKENS)}-{id(obj)}"
+    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks]
+    out = []
+    try:
+        for i, fut in enumerate(futures):
+            out.append(fut.result())
+            if progress is not None:
+                progress(1 if sizes is None else sizes[i])
+    except BaseException:
+        for fut in futures:
+            fut.cancel()
+        raise
+    return out
 
 
 def executor_workers(executor) -> int:
@@ -174,8 +244,26 @@ def executor(workers: int | None = None, scheduler: str | None = None, timeout_s
         return
     from concurrent.futures import ProcessPoolExecutor
 
-    with ProcessPoolExecutor(max_workers=workers, initializer=_worker_start) as ex:
+    with ProcessPoolExecutor(max_workers=workers, initializer=_worker_start, mp_context=_start_context()) as ex:
         yield ex
+
+
+def _start_context():
+    """The multiprocessing context of the pool: ``fork`` on Linux, else the platform's default.
+
+    A forked worker starts in milliseconds with every module the parent
+    imported (numpy, scipy, railride), where a spawned one imports them
+    again (about half a second each); the pool's processes are forked at
+    its first task, by then the parent holds no lock of its own threads.
+    macOS (where fork is unsafe with system frameworks) and Windows keep
+    their default.
+    """
+    import multiprocessing
+    import sys
+
+    if sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("fork")
+    return None
 
 
 def _worker_start() -> None:

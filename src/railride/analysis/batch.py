@@ -362,18 +362,11 @@ class ResponseEvaluator:
                 if progress is not None:
                     progress(len(c))
         else:
-            # few large tasks (about two per worker), each a run of the serial path's chunks: the
-            # same chunks, hence the same numbers; one copy of the evaluator sent per task
-            from .._executors import executor_workers
+            # the serial path's chunks (hence the same numbers), one task each, the evaluator
+            # unpickled once per worker (:func:`railride._executors.map_chunks`)
+            from .._executors import map_chunks
 
-            per = max(1, -(-len(chunks) // (2 * executor_workers(executor))))
-            tasks = [chunks[i:i + per] for i in range(0, len(chunks), per)]
-            futures = [executor.submit(_evaluate_chunks, self, t) for t in tasks]
-            parts = []
-            for fut, t in zip(futures, tasks):
-                parts.extend(fut.result())
-                if progress is not None:
-                    progress(sum(len(c) for c in t))
+            parts = map_chunks(executor, self, "_rms_chunk", chunks, progress, [len(c) for c in chunks])
         return np.concatenate(parts, axis=1) if parts else np.zeros((self.n_signals, 0))
 
 
@@ -932,11 +925,6 @@ class ResidueEvaluator(GridEvaluator):
             sub = redo[:, designs]
             out[:, designs] = np.where(sub, grid, out[:, designs])
         return out
-
-
-def _evaluate_chunks(evaluator: ResponseEvaluator, chunks):
-    """Top-level (picklable) worker: several chunks of designs, one after the other."""
-    return [evaluator._rms_chunk(theta) for theta in chunks]
 
 
 class NetworkResidueEvaluator(ResidueEvaluator):
