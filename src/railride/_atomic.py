@@ -30,7 +30,6 @@ import errno
 import os
 import signal
 import stat
-import tempfile
 import threading
 from contextlib import contextmanager
 from pathlib import Path
@@ -190,6 +189,8 @@ def atomic_outputs(targets):
     OSError
         A directory that cannot be written (named by the target's path).
     """
+    import tempfile                      # here: tempfile (with shutil) is ~15 ms of every --help
+
     checked = _check_targets(targets)
     tmps: list[Path] = []
     try:

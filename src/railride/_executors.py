@@ -13,7 +13,10 @@ chunks are many small batched solves, and a multi-threaded BLAS in each of
 two processes on two cores makes them fight for the cores (5-7 times slower
 than serial). The serial path keeps the BLAS's default.
 
-Imports nothing of the numerical stack; dask is imported only for a scheduler.
+Imports nothing of the numerical stack, and at first only what ``--help``
+needs (:func:`scheduler_address`, the type of ``--scheduler``): pickle,
+concurrent.futures, socket and threading when a run uses them; dask only for
+a scheduler.
 """
 
 from __future__ import annotations
@@ -21,12 +24,7 @@ from __future__ import annotations
 import contextlib
 import itertools
 import os
-import pickle
 import re
-import signal
-import socket
-import threading
-from concurrent.futures import Executor
 
 from ._errors import ParameterError
 
@@ -72,17 +70,21 @@ def _in_one_blas_thread(fn, /, *args, **kwargs):
     return fn(*args, **kwargs)
 
 
-class _OneBlasThread(Executor):
+def _one_blas_thread_executor(inner, workers: int):
     """An executor whose tasks run after :func:`one_blas_thread` in the worker (for dask workers)."""
+    from concurrent.futures import Executor
 
-    def __init__(self, inner, workers: int):
-        self._inner, self.workers = inner, workers
+    class _OneBlasThread(Executor):
+        def __init__(self, inner, workers: int):
+            self._inner, self.workers = inner, workers
 
-    def submit(self, fn, /, *args, **kwargs):
-        return self._inner.submit(_in_one_blas_thread, fn, *args, **kwargs)
+        def submit(self, fn, /, *args, **kwargs):
+            return self._inner.submit(_in_one_blas_thread, fn, *args, **kwargs)
 
-    def shutdown(self, wait=True, **kwargs):
-        return self._inner.shutdown(wait=wait, **kwargs)
+        def shutdown(self, wait=True, **kwargs):
+            return self._inner.shutdown(wait=wait, **kwargs)
+
+    return _OneBlasThread(inner, workers)
 
 
 #: Objects the chunks of :func:`map_chunks` were sent with, in a worker process: token -> object
@@ -97,6 +99,8 @@ def _shared_call(token, payload, method, chunk):
     per process (its caches stay warm from one chunk to the next, as in the serial run)."""
     obj = _SHARED.get(token)
     if obj is None:
+        import pickle
+
         obj = pickle.loads(payload)
         while len(_SHARED) >= _SHARED_KEEP:
             _SHARED.pop(next(iter(_SHARED)))
@@ -137,6 +141,8 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
     list
         The results, in the order of ``chunks``.
     """
+    import pickle
+
     token = f"{os.getpid()}-{next(_TOKENS)}-{id(obj)}"
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks]
@@ -269,6 +275,8 @@ def _start_context():
 def _worker_start() -> None:
     """Worker initializer: one BLAS thread, and Ctrl-C ignored (it reaches the whole process group;
     the parent alone handles it, in one line)."""
+    import signal
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     one_blas_thread()
 
@@ -293,6 +301,9 @@ def _dask_executor(address: str, timeout_s: float):
     if not address.strip():
         raise ParameterError("scheduler: expected a dask scheduler address such as tcp://HOST:8786, got ''")
     host, port = _parse_address(address)
+    import socket
+    import threading
+
     try:
         from distributed import Client
     except ImportError:
@@ -331,7 +342,7 @@ def _dask_executor(address: str, timeout_s: float):
             n = sum(int(w.get("nthreads", 1)) for w in info.get("workers", {}).values())
         except Exception:  # noqa: BLE001 - only sizes the chunks
             n = 0
-        yield _OneBlasThread(client.get_executor(), n or usable_cpus())
+        yield _one_blas_thread_executor(client.get_executor(), n or usable_cpus())
     finally:
         client.close()
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
-import pkgutil
 import re
 import sys
 
@@ -41,7 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"railride {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    names = sorted(m.name for m in pkgutil.iter_modules(__path__) if m.name.startswith("cmd_"))
+    # the cmd_*.py files themselves (pkgutil.iter_modules would import inspect: ~15 ms of --help)
+    names = sorted(f[:-3] for f in os.listdir(os.path.dirname(__file__)) if f.startswith("cmd_") and f.endswith(".py"))
     for name in names:
         importlib.import_module(f"{__name__}.{name}").register(sub)
     return parser
