@@ -612,13 +612,44 @@ def paper_reproduction(params) -> PaperReproduction:
     -------
     PaperReproduction
     """
-    from ..paper.equation_audit import audit
-    from ..paper.reproduction import reproduce
     from ..vehicle.parameters import VehicleParameters
 
     instance_of("params", params, VehicleParameters)
-    return PaperReproduction(audit(params), reproduce(params), reproduce(params, formulation="paper",
-                                                                          time_domain=False))
+    return PaperReproduction(*[fn(params, **options) for fn, options, _ in _PAPER_PARTS])
+
+
+def _audit(params):
+    from ..paper.equation_audit import audit
+
+    return audit(params)
+
+
+def _reproduce(params, **options):
+    from ..paper.reproduction import reproduce
+
+    return reproduce(params, **options)
+
+
+#: The three parts of :func:`paper_reproduction` (the fields of :class:`PaperReproduction`), as
+#: (function, options, on an executor): the audit and the frequency-domain reproduction are a task
+#: each; the time-domain reproduction stays in this process (its python-control time responses
+#: lose their signal labels when pickled).
+_PAPER_PARTS = ((_audit, {}, True), (_reproduce, {}, False),
+                (_reproduce, {"formulation": "paper", "time_domain": False}, True))
+
+
+def _optimization_part(study: Study, params):
+    """The study's optimization and its effect: ``(OptimizationResult, OptimizationEffect)`` (one task)."""
+    from ..analysis.batch import TrackCase
+    from ..design.optimization import optimize_dampers
+
+    o = study.optimization
+    cases = [TrackCase(o.track, float(v)) for v in o.speeds_kmh]
+    opt = optimize_dampers(params=params, formulation=study.formulation, case=cases,
+                           objective=o.objective, variables=o.variables, bounds=[list(b) for b in o.bounds],
+                           constraints=o.constraints or None, grid_points=21,
+                           significance_pct=max(float(study.significance_pct), 1e-9))
+    return opt, _optimization_effect(study, opt)
 
 
 def _comparisons(study: Study, comfort: list) -> list:
@@ -835,6 +866,15 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
                    for name, m in (models.items() if "speed" in parts else ()) for output, weighting in [*floor, *pitch]}
     active_tasks = _active_submit(study, params[study.designs[0].name], executor) \
         if study.active is not None and "active" in parts else None
+    # then the other independent parts (the optimization, the paper's reproduction), each a task
+    # of the executor; this process computes the comfort values, spectra and transmissibilities
+    # meanwhile. Serially each is computed where its result is asked for, in the same order as
+    # before, so the numbers and the order of the progress calls are the same.
+    opt_task = _submit(executor, _optimization_part, study, params[study.designs[0].name]) \
+        if study.optimization is not None and "optimization" in parts else None
+    paper_tasks = [_submit(executor if pooled else None, fn, study.vehicle, **options)
+                   for fn, options, pooled in _PAPER_PARTS] \
+        if study.includes_reproduction and "paper" in parts else None
     comfort = []
     for name, m in models.items():
         for track in study.case.tracks:
@@ -878,26 +918,15 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
              for o, by in wheel.items()}
     flex = _flexibility(study, params, models, speeds) if "flexibility" in parts else {}
     opt = effect = None
-    if study.optimization is not None and "optimization" in parts:
-        from ..analysis.batch import TrackCase
-        from ..design.optimization import optimize_dampers
-
-        o = study.optimization
-        # while the executor runs the active designs, this process checks the grid itself (same numbers)
-        grid_executor = executor if active_tasks is None else None
-        cases = [TrackCase(o.track, float(v)) for v in o.speeds_kmh]
-        opt = optimize_dampers(params=params[study.designs[0].name], formulation=study.formulation, case=cases,
-                               objective=o.objective, variables=o.variables, bounds=[list(b) for b in o.bounds],
-                               constraints=o.constraints or None, grid_points=21, executor=grid_executor,
-                               significance_pct=max(float(study.significance_pct), 1e-9))
-        effect = _optimization_effect(study, opt, grid_executor)
+    if opt_task is not None:
+        opt, effect = opt_task.result()
         if progress:
             progress("optimization", "")
     active = _active(study, params[study.designs[0].name], progress, submitted=active_tasks) \
         if active_tasks is not None else []
     paper = None
-    if study.includes_reproduction and "paper" in parts:
-        paper = paper_reproduction(study.vehicle)
+    if paper_tasks is not None:
+        paper = PaperReproduction(*[task.result() for task in paper_tasks])
         if progress:
             progress("paper", "")
     comparisons = _comparisons(study, comfort)
