@@ -214,13 +214,19 @@ class Document:
     parts : list of str
         Markup, in order.
     figures : list of tuple
-        ``(file name, SVG bytes)``.
+        ``(file name, SVG bytes)``; with an ``executor``, ``(file name,
+        future of the SVG bytes)`` until :meth:`rendered_figures`.
+    executor : concurrent.futures.Executor, optional
+        Renders the figures (:meth:`figure`) while the document is built
+        further (default: each when it is added, in this process). The
+        bytes are the same.
     """
 
     title: str
     parts: list = field(default_factory=list)
     figures: list = field(default_factory=list)
     _tables: int = 0
+    executor: object = field(default=None, repr=False, compare=False)
 
     def add(self, markup: str) -> None:
         """Append markup (a paragraph break follows).
@@ -309,14 +315,27 @@ class Document:
         import matplotlib.pyplot as plt
 
         width_in = fig.get_figwidth()
-        buf = io.BytesIO()
-        with plt.rc_context({"svg.hashsalt": "railride", "svg.fonttype": "path"}):
-            fig.savefig(buf, format="svg", metadata={"Date": None})
+        if self.executor is None:
+            svg = _svg(fig)
+        else:                   # drawn on the executor: a pickled figure draws the same bytes
+            import pickle
+
+            svg = self.executor.submit(_svg_of_pickled, pickle.dumps(fig, protocol=pickle.HIGHEST_PROTOCOL))
         plt.close(fig)
         width = f"{min(100.0, 100.0 * width_in / TEXT_WIDTH_IN):.1f}%"
         name = f"figure-{len(self.figures) + 1:02d}.svg"
-        self.figures.append((name, buf.getvalue()))
+        self.figures.append((name, svg))
         self.add(f'#figure(image("{name}", width: {width}), placement: auto, caption: [{caption}])')
+
+    def rendered_figures(self) -> list:
+        """:attr:`figures` with every SVG drawn: ``[(file name, SVG bytes), ...]``.
+
+        Returns
+        -------
+        list of tuple
+        """
+        self.figures = [(name, svg if isinstance(svg, bytes) else svg.result()) for name, svg in self.figures]
+        return self.figures
 
     def markup(self, footer: str) -> str:
         """The whole Typst source: the page setup, then the parts.
@@ -355,6 +374,29 @@ _PREAMBLE = """// railride report: Typst source (compile with `typst compile rep
 #show table.cell.where(y: 0): strong
 #let note(body) = block(above: 0.5em, below: 0.9em, text(8.5pt, fill: luma(40), body))
 """
+
+
+def _svg(fig) -> bytes:
+    """The SVG of a matplotlib figure, as a report embeds it (fixed ids, text as paths, no date)."""
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    with plt.rc_context({"svg.hashsalt": "railride", "svg.fonttype": "path"}):
+        fig.savefig(buf, format="svg", metadata={"Date": None})
+    return buf.getvalue()
+
+
+def _svg_of_pickled(payload: bytes) -> bytes:
+    """Top-level (picklable) task of :meth:`Document.figure`: :func:`_svg` of a pickled figure."""
+    import pickle
+
+    import matplotlib.pyplot as plt
+
+    fig = pickle.loads(payload)
+    try:
+        return _svg(fig)
+    finally:
+        plt.close(fig)
 
 
 def _pages(pdf: bytes) -> int:
@@ -398,7 +440,7 @@ def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
     with tempfile.TemporaryDirectory(prefix="railride-report-") as tmp:
         tmp = Path(tmp)
         (tmp / "report.typ").write_text(source, encoding="utf-8")
-        for name, data in doc.figures:
+        for name, data in doc.rendered_figures():
             (tmp / name).write_bytes(data)
         pdf = typst.compile(str(tmp / "report.typ"), root=str(tmp), ignore_system_fonts=True)
         with atomic_path(out_path, "out", suffix=".pdf.tmp") as t:

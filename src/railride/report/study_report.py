@@ -680,7 +680,7 @@ def report_steps(study, sections=None) -> int:
     return progress_steps(study, parts) + len(chosen)
 
 
-def study_document(res, sections=None, progress=None) -> tuple[Document, list]:
+def study_document(res, sections=None, progress=None, executor=None) -> tuple[Document, list]:
     """The Typst document of a study report.
 
     Parameters
@@ -692,6 +692,10 @@ def study_document(res, sections=None, progress=None) -> tuple[Document, list]:
         content for this study).
     progress : callable, optional
         ``progress(section)`` after each section.
+    executor : concurrent.futures.Executor, optional
+        Draws the figures while the document is built (the document's
+        :attr:`~railride.report.document.Document.executor`; the same
+        bytes as drawn here).
 
     Returns
     -------
@@ -704,7 +708,7 @@ def study_document(res, sections=None, progress=None) -> tuple[Document, list]:
     instance_of("res", res, StudyResult, "a StudyResult (evaluate_study)")
     chosen = _chosen(sections, res.optimization is not None, bool(res.flexibility), bool(res.active),
                      res.paper is not None)
-    doc = Document(res.study.title)
+    doc = Document(res.study.title, executor=executor)
     _title(doc, res, chosen)
     notes = res.summary.notes if res.summary is not None and "summary" in chosen else ()
     appendix = False
@@ -745,7 +749,8 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     progress : callable, optional
         ``progress(stage)`` after each evaluation step and section.
     executor : concurrent.futures.Executor, optional
-        Runs the optimization's grid check.
+        Runs parts of the study's evaluation (:func:`~railride.study.evaluation.evaluate_study`)
+        and draws the figures (the same numbers and bytes as serially).
     source_dir : str or Path, optional
         Also write the editable Typst source (``report.typ``) and its
         figures there; ``typst compile report.typ`` gives the same PDF.
@@ -776,7 +781,7 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,
         parts=parts)
-    doc, chosen = study_document(res, sections, progress)
+    doc, chosen = study_document(res, sections, progress, executor)
     pages = write_pdf(doc, out_path, f"railride — {res.study.title}", source_dir=source_dir)
     return {"path": str(out_path), "sections": chosen, "pages": pages, "figures": len(doc.figures),
             "study": res.to_dict(), "source": None if source_dir is None else str(source_dir)}
