@@ -652,6 +652,26 @@ def _optimization_part(study: Study, params):
     return opt, _optimization_effect(study, opt)
 
 
+def _spectra(m, name, psd_signals, speeds_kmh, outputs, track, speed, f) -> tuple:
+    """One design's spectra (one task): ``(psds, track transmissibilities, leading-wheel ones)``.
+
+    ``psds`` by ``(output, weighting, speed)``, the transmissibilities by
+    output (the coherent track at ``speed``; the leading wheel ``z_w1``
+    alone), on the frequencies ``f`` [Hz].
+    """
+    from ..analysis.frequency_response import transmissibility
+    from ..analysis.random_response import output_psd
+
+    psds = {(*sig, float(v)): output_psd(m, sig[0], track, v, frequency_hz=f, weighting=sig[1], label=name)
+            for v in speeds_kmh for sig in psd_signals}
+    trans = {o: transmissibility(m, o, "track", frequency_hz=f, speed_kmh=speed, label=name) for o in outputs}
+    # The vehicle's resonances: peaks of the response to the leading wheel alone. The coherent
+    # track response adds the lobes of the wheelbase and bogie-spacing filtering (at 200 km/h
+    # well above 10 Hz, and taller than the body modes), which are not resonances.
+    wheel = {o: transmissibility(m, o, "z_w1", frequency_hz=f, label=name) for o in outputs}
+    return psds, trans, wheel
+
+
 def _comparisons(study: Study, comfort: list) -> list:
     ref = study.designs[0].name
     by = {(v.design, v.key): v for v in comfort}
@@ -852,8 +872,6 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     params = study.design_parameters()
     models = {name: HalfVehicle(p, study.formulation) for name, p in params.items()}
     modes = {name: m.modes() for name, m in models.items()}
-    # the independent long parts first, to run on the executor while this process does the rest:
-    # the ride over speed (needed first), then the active designs (needed last)
     lo, hi = study.case.speed_range_kmh
     speeds = np.linspace(lo, hi, SPEED_POINTS)
     first = study.case.signals()[0]
@@ -861,20 +879,29 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     # every floor point (the centre always: the bending modes show there) with the first weighting
     floor = [(p, first[1]) for p in dict.fromkeys([*study.case.points, "z_centre_ddot"])] \
         if first[0] != "theta_c_ddot" else [first]
-    sweep_tasks = {(name, output, weighting): _submit(executor, speed_sweep, m, output, study.case.tracks[0], speeds,
-                                                      weighting=weighting, label=name)
-                   for name, m in (models.items() if "speed" in parts else ()) for output, weighting in [*floor, *pitch]}
-    active_tasks = _active_submit(study, params[study.designs[0].name], executor) \
-        if study.active is not None and "active" in parts else None
-    # then the other independent parts (the optimization, the paper's reproduction), each a task
-    # of the executor; this process computes the comfort values, spectra and transmissibilities
-    # meanwhile. Serially each is computed where its result is asked for, in the same order as
-    # before, so the numbers and the order of the progress calls are the same.
-    opt_task = _submit(executor, _optimization_part, study, params[study.designs[0].name]) \
-        if study.optimization is not None and "optimization" in parts else None
+    # on an executor the longest first (the paper's audit, the optimization), then the ride over
+    # speed (needed first here), the spectra, the active designs; this process meanwhile computes
+    # the comfort values the curves do not hold. Serially each part is computed where its result
+    # is asked for, in the order as before: the numbers and the progress calls are the same.
     paper_tasks = [_submit(executor if pooled else None, fn, study.vehicle, **options)
                    for fn, options, pooled in _PAPER_PARTS] \
         if study.includes_reproduction and "paper" in parts else None
+    opt_task = _submit(executor, _optimization_part, study, params[study.designs[0].name]) \
+        if study.optimization is not None and "optimization" in parts else None
+    sweep_tasks = {(name, output, weighting): _submit(executor, speed_sweep, m, output, study.case.tracks[0], speeds,
+                                                      weighting=weighting, label=name)
+                   for name, m in (models.items() if "speed" in parts else ()) for output, weighting in [*floor, *pitch]}
+    f = np.geomspace(0.1, 30.0, 1200)
+    psd_signals = [*floor, *[("theta_c_ddot", "We")][:len(pitch)]] if "psd" in parts else []
+    outputs = list(dict.fromkeys([*[o for o, _ in floor], *[p[0] for p in pitch]])) if "resonances" in parts else []
+    spectra_tasks = {name: _submit(executor, _spectra, m, name, psd_signals, study.case.speeds_kmh, outputs,
+                                   study.case.tracks[0], study.case.speeds_kmh[0], f) for name, m in models.items()}
+    active_tasks = _active_submit(study, params[study.designs[0].name], executor) \
+        if study.active is not None and "active" in parts else None
+    if executor is not None and paper_tasks is not None:
+        for task in paper_tasks:            # what stays in this process, while the executor starts
+            if isinstance(task, _Deferred):
+                task.result()
     comfort = []
     for name, m in models.items():
         for track in study.case.tracks:
@@ -896,24 +923,13 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     sweeps = {key: task.result() for key, task in sweep_tasks.items()}
     if progress:
         progress("speed", "")
-    from ..analysis.frequency_response import transmissibility
     from ..analysis.peaks import resonance_peaks
-    from ..analysis.random_response import output_psd
 
-    track, speed = study.case.tracks[0], study.case.speeds_kmh[0]
-    f = np.geomspace(0.1, 30.0, 1200)
-    psds = {(*sig, float(v)): {name: output_psd(m, sig[0], track, v, frequency_hz=f, weighting=sig[1], label=name)
-                               for name, m in models.items()}
-            for v in study.case.speeds_kmh for sig in [*floor, *[("theta_c_ddot", "We")][:len(pitch)]]} \
-        if "psd" in parts else {}
-    outputs = list(dict.fromkeys([*[o for o, _ in floor], *[p[0] for p in pitch]])) if "resonances" in parts else []
-    trans = {o: {name: transmissibility(m, o, "track", frequency_hz=f, speed_kmh=speed, label=name)
-                 for name, m in models.items()} for o in outputs}
-    # The vehicle's resonances: peaks of the response to the leading wheel alone. The coherent
-    # track response adds the lobes of the wheelbase and bogie-spacing filtering (at 200 km/h
-    # well above 10 Hz, and taller than the body modes), which are not resonances.
-    wheel = {o: {name: transmissibility(m, o, "z_w1", frequency_hz=f, label=name) for name, m in models.items()}
-             for o in outputs}
+    spectra = {name: task.result() for name, task in spectra_tasks.items()}
+    psds = {(*sig, float(v)): {name: spectra[name][0][(*sig, float(v))] for name in models}
+            for v in study.case.speeds_kmh for sig in psd_signals} if "psd" in parts else {}
+    trans = {o: {name: spectra[name][1][o] for name in models} for o in outputs}
+    wheel = {o: {name: spectra[name][2][o] for name in models} for o in outputs}
     peaks = {o: {name: resonance_peaks(r.frequency_hz, r.magnitude) for name, r in by.items()}
              for o, by in wheel.items()}
     flex = _flexibility(study, params, models, speeds) if "flexibility" in parts else {}
