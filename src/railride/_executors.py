@@ -29,7 +29,7 @@ import re
 from ._errors import ParameterError
 
 __all__ = ["executor", "usable_cpus", "executor_workers", "one_blas_thread", "SCHEDULER_TIMEOUT_S",
-           "BLAS_THREAD_VARIABLES", "scheduler_address", "map_chunks"]
+           "BLAS_THREAD_VARIABLES", "scheduler_address", "map_chunks", "in_other_processes"]
 
 #: How long to wait for a dask scheduler to answer. [s]
 SCHEDULER_TIMEOUT_S = 10.0
@@ -75,6 +75,8 @@ def _one_blas_thread_executor(inner, workers: int):
     from concurrent.futures import Executor
 
     class _OneBlasThread(Executor):
+        _railride_processes = True          # dask workers are processes (in_other_processes)
+
         def __init__(self, inner, workers: int):
             self._inner, self.workers = inner, workers
 
@@ -157,6 +159,31 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
             fut.cancel()
         raise
     return out
+
+
+def in_other_processes(executor) -> bool:
+    """Whether ``executor`` runs its tasks in processes of their own (not threads of this one).
+
+    True for a :class:`~concurrent.futures.ProcessPoolExecutor` and for the
+    dask executor of :func:`executor`; False for ``None``, a thread pool
+    or an executor of unknown kind. Work that is not thread-safe (drawing
+    matplotlib figures) goes only to an executor of processes.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor or None
+
+    Returns
+    -------
+    bool
+    """
+    if executor is None:
+        return False
+    if getattr(executor, "_railride_processes", False):
+        return True
+    from concurrent.futures import ProcessPoolExecutor
+
+    return isinstance(executor, ProcessPoolExecutor)
 
 
 def executor_workers(executor) -> int:

@@ -231,9 +231,9 @@ def test_dask_workers_run_one_blas_thread(cluster):
     assert threads == [1] and env == "1"
 
 
-def test_parallel_tasks_are_few_runs_of_the_serial_chunks():
-    # 10 chunks of 7 designs; a 2-worker executor gets ceil(10 / 4) = 3 chunks per task, so 4
-    # tasks (not 10), and the numbers are exactly the serial ones (the same chunks)
+def test_parallel_tasks_are_the_serial_chunks():
+    # 10 chunks of 7 designs: one task each, progress in order, and the numbers exactly the
+    # serial ones (the same chunks)
     from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
     from railride.analysis.batch import ResponseEvaluator, TrackCase
 
@@ -245,8 +245,58 @@ def test_parallel_tasks_are_few_runs_of_the_serial_chunks():
     serial = ev.rms(theta, chunk_size=7)
     ex = _Recording()
     pooled = ev.rms(theta, executor=ex, chunk_size=7, progress=done.append)
-    assert ex.submitted == 4 and done == [21, 21, 21, 7]
+    assert ex.submitted == 10 and done == [7] * 10
     assert np.array_equal(pooled, serial)
+
+
+class _Counted:
+    """Counts how often it is unpickled (a worker must do it once per run, not per chunk)."""
+
+    loads = 0
+
+    def __setstate__(self, state):
+        type(self).loads += 1
+        self.__dict__.update(state)
+
+    def where(self, chunk):
+        return os.getpid(), id(self), [2 * x for x in chunk]
+
+
+def test_map_chunks_unpickles_the_object_once_per_process():
+    from concurrent.futures import ThreadPoolExecutor
+
+    obj = _Counted()
+    obj.tag = "t"
+    _Counted.loads = 0
+    with ThreadPoolExecutor(2) as ex:              # one process: one copy for all the chunks
+        out = _executors.map_chunks(ex, obj, "where", [[1], [2, 3], [4]] * 5)
+    assert [r[2] for r in out] == [[2], [4, 6], [8]] * 5
+    assert _Counted.loads == 1 and len({r[1] for r in out}) == 1 and out[0][1] != id(obj)
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_map_chunks_in_a_pool_one_copy_per_worker():
+    sizes, done = [1, 2, 1, 3] * 4, []
+    with _executors.executor(workers=2) as ex:
+        out = _executors.map_chunks(ex, _Counted(), "where", [[i] * n for i, n in enumerate(sizes)],
+                                    progress=done.append, sizes=sizes)
+    assert [r[2] for r in out] == [[2 * i] * n for i, n in enumerate(sizes)]     # in order
+    assert done == sizes
+    copies = {}
+    for pid, obj_id, _ in out:
+        copies.setdefault(pid, set()).add(obj_id)
+    assert os.getpid() not in copies and all(len(v) == 1 for v in copies.values())
+
+
+def test_figures_drawn_only_on_executors_of_processes():
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    assert not _executors.in_other_processes(None)
+    with ThreadPoolExecutor(1) as t:
+        assert not _executors.in_other_processes(t)
+    assert not _executors.in_other_processes(_Recording())
+    with ProcessPoolExecutor(1) as p:
+        assert _executors.in_other_processes(p)
 
 
 @pytest.mark.parametrize("workers, expected", [(None, 1), ("pool3", 3), ("recording", 2), ("other", "cpus")])
@@ -274,6 +324,7 @@ def test_study_through_an_executor_equals_serial():
     ex = _Recording()
     pooled = rr.evaluate_study(s, parts=parts, executor=ex).to_dict()
     # 2 designs x (front floor, centre floor, pitch) speed sweeps + the passive and the skyhook design
+    # (no spectra: neither "psd" nor "resonances" asked for)
     assert ex.submitted == 6 + 2
     assert pooled == serial
     assert pooled["active"][0]["controller"] == "skyhook" and pooled["speed_sweeps"]

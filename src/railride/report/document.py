@@ -219,7 +219,8 @@ class Document:
     executor : concurrent.futures.Executor, optional
         Renders the figures (:meth:`figure`) while the document is built
         further (default: each when it is added, in this process). The
-        bytes are the same.
+        bytes are the same. Its tasks must run in processes of their own
+        (matplotlib is not thread-safe).
     """
 
     title: str

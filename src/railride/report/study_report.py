@@ -750,7 +750,8 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
         ``progress(stage)`` after each evaluation step and section.
     executor : concurrent.futures.Executor, optional
         Runs parts of the study's evaluation (:func:`~railride.study.evaluation.evaluate_study`)
-        and draws the figures (the same numbers and bytes as serially).
+        and, if its tasks run in processes of their own (a process pool or
+        dask), draws the figures (the same numbers and bytes as serially).
     source_dir : str or Path, optional
         Also write the editable Typst source (``report.typ``) and its
         figures there; ``typst compile report.typ`` gives the same PDF.
@@ -781,7 +782,11 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,
         parts=parts)
-    doc, chosen = study_document(res, sections, progress, executor)
+    from .._executors import in_other_processes
+
+    # figures are drawn on the executor only where its tasks run in processes (matplotlib is
+    # not thread-safe)
+    doc, chosen = study_document(res, sections, progress, executor if in_other_processes(executor) else None)
     pages = write_pdf(doc, out_path, f"railride — {res.study.title}", source_dir=source_dir)
     return {"path": str(out_path), "sections": chosen, "pages": pages, "figures": len(doc.figures),
             "study": res.to_dict(), "source": None if source_dir is None else str(source_dir)}

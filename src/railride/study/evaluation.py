@@ -895,7 +895,8 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     psd_signals = [*floor, *[("theta_c_ddot", "We")][:len(pitch)]] if "psd" in parts else []
     outputs = list(dict.fromkeys([*[o for o, _ in floor], *[p[0] for p in pitch]])) if "resonances" in parts else []
     spectra_tasks = {name: _submit(executor, _spectra, m, name, psd_signals, study.case.speeds_kmh, outputs,
-                                   study.case.tracks[0], study.case.speeds_kmh[0], f) for name, m in models.items()}
+                                   study.case.tracks[0], study.case.speeds_kmh[0], f)
+                     for name, m in (models.items() if psd_signals or outputs else ())}
     active_tasks = _active_submit(study, params[study.designs[0].name], executor) \
         if study.active is not None and "active" in parts else None
     if executor is not None and paper_tasks is not None:
@@ -925,7 +926,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
         progress("speed", "")
     from ..analysis.peaks import resonance_peaks
 
-    spectra = {name: task.result() for name, task in spectra_tasks.items()}
+    spectra = {name: task.result() for name, task in spectra_tasks.items()}     # empty: neither part asked for
     psds = {(*sig, float(v)): {name: spectra[name][0][(*sig, float(v))] for name in models}
             for v in study.case.speeds_kmh for sig in psd_signals} if "psd" in parts else {}
     trans = {o: {name: spectra[name][1][o] for name in models} for o in outputs}
