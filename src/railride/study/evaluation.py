@@ -921,6 +921,9 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
                                                 comfort_indices(rms, output, weighting, unit)))
         if progress:
             progress("comfort", name)
+    # the band shares need the comparisons' findings: submitted now, collected last
+    comparisons = _comparisons(study, comfort)
+    band_tasks = _bands(study, models, comparisons, executor) if "bands" in parts else {}
     sweeps = {key: task.result() for key, task in sweep_tasks.items()}
     if progress:
         progress("speed", "")
@@ -946,8 +949,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
         paper = PaperReproduction(*[task.result() for task in paper_tasks])
         if progress:
             progress("paper", "")
-    comparisons = _comparisons(study, comfort)
-    bands = _bands(study, models, comparisons) if "bands" in parts else {}
+    bands = {key: task.result() for key, task in band_tasks.items()}
     result = StudyResult(study, modes, comfort, comparisons, sweeps, psds, trans, peaks, flex, opt,
                          active, effect, paper, bands)
     from .summary import summarize
@@ -955,8 +957,12 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     return replace(result, summary=summarize(result))
 
 
-def _bands(study, models, comparisons) -> dict:
-    """Band shares of the centre floor (every design and speed) and of the findings' keys."""
+def _bands(study, models, comparisons, executor=None) -> dict:
+    """Band shares of the centre floor (every design and speed) and of the findings' keys, as futures.
+
+    One task of ``executor`` per key (default: each computed serially, in this process, when its
+    result is asked for; the same numbers).
+    """
     from ..analysis.bands import band_shares
     from .summary import finding_keys
 
@@ -968,8 +974,5 @@ def _bands(study, models, comparisons) -> dict:
         keys += [(d.name, study.case.tracks[0], float(v), *centre) for v in study.case.speeds_kmh
                  for d in study.designs]
     keys += finding_keys(study, comparisons)
-    out = {}
-    for key in dict.fromkeys(keys):
-        design, track, speed, output, weighting = key
-        out[key] = band_shares(models[design], output, track, speed, weighting=weighting)
-    return out
+    return {key: _submit(executor, band_shares, models[key[0]], key[3], key[1], key[2], weighting=key[4])
+            for key in dict.fromkeys(keys)}
