@@ -16,6 +16,9 @@ import numpy as np
 
 __all__ = ["plain"]
 
+#: Python scalars that are already JSON types (a float only if finite).
+_SCALARS = frozenset({float, int, str, bool, type(None)})
+
 
 def plain(obj):
     """A JSON-ready copy of ``obj`` (dicts, lists, numbers, strings, None).
@@ -40,8 +43,8 @@ def plain(obj):
     """
     if isinstance(obj, dict):
         return {str(k): plain(v) for k, v in obj.items()}
-    if type(obj) is list and all(type(v) is float for v in obj):      # fast path: a row of floats
-        return list(obj) if all(map(math.isfinite, obj)) else [v if math.isfinite(v) else None for v in obj]
+    if type(obj) is list and all(type(v) in _SCALARS for v in obj):   # fast path: a row of plain scalars
+        return [None if type(v) is float and not math.isfinite(v) else v for v in obj]
     if isinstance(obj, (list, tuple)):
         return [plain(v) for v in obj]
     if isinstance(obj, np.ndarray):
