@@ -89,24 +89,28 @@ def _one_blas_thread_executor(inner, workers: int):
     return _OneBlasThread(inner, workers)
 
 
-#: Objects the chunks of :func:`map_chunks` were sent with, in a worker process: token -> object
+#: Objects the chunks of :func:`map_chunks` were sent with, in a worker: (token, thread) -> object
 #: (the last few; a long-lived dask worker keeps no more).
 _SHARED: dict = {}
-_SHARED_KEEP = 4
+_SHARED_KEEP = 16
 _TOKENS = itertools.count()
 
 
 def _shared_call(token, payload, method, chunk):
     """Top-level (picklable) task of :func:`map_chunks`: ``obj.method(chunk)``, the object unpickled once
-    per process (its caches stay warm from one chunk to the next, as in the serial run)."""
-    obj = _SHARED.get(token)
+    per worker process and thread (its caches stay warm from one chunk to the next, as in the serial
+    run; threads do not share one copy, as the serial run's object is not shared either)."""
+    import threading
+
+    key = (token, threading.get_ident())
+    obj = _SHARED.get(key)
     if obj is None:
         import pickle
 
         obj = pickle.loads(payload)
         while len(_SHARED) >= _SHARED_KEEP:
-            _SHARED.pop(next(iter(_SHARED)))
-        _SHARED[token] = obj
+            _SHARED.pop(next(iter(_SHARED)), None)
+        _SHARED[key] = obj
     return getattr(obj, method)(chunk)
 
 
@@ -117,8 +121,8 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
     chunk as they finish one, so a worker held up (e.g. by a chunk that
     needs a slower fallback, or by an import only it needs) takes fewer
     chunks, and the tail is one chunk long. ``obj`` is pickled once; each
-    worker process unpickles it once, at its first chunk, and keeps it for
-    the rest, so that what ``obj`` caches on its first chunk (as the
+    worker process (each thread of a threaded worker) unpickles it once, at
+    its first chunk, and keeps it for the rest, so that what ``obj`` caches on its first chunk (as the
     serial loop's object does) is computed once per worker, not per
     chunk. The chunks are those of the serial loop, so the results are
     the same.

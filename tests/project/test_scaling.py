@@ -268,10 +268,15 @@ def test_map_chunks_unpickles_the_object_once_per_process():
     obj = _Counted()
     obj.tag = "t"
     _Counted.loads = 0
-    with ThreadPoolExecutor(2) as ex:              # one process: one copy for all the chunks
+    with ThreadPoolExecutor(1) as ex:              # one worker thread: one copy for all the chunks
         out = _executors.map_chunks(ex, obj, "where", [[1], [2, 3], [4]] * 5)
     assert [r[2] for r in out] == [[2], [4, 6], [8]] * 5
     assert _Counted.loads == 1 and len({r[1] for r in out}) == 1 and out[0][1] != id(obj)
+    _Counted.loads = 0
+    with ThreadPoolExecutor(2) as ex:              # threads do not share a copy: at most one each
+        out = _executors.map_chunks(ex, obj, "where", [[1], [2, 3], [4]] * 5)
+    assert [r[2] for r in out] == [[2], [4, 6], [8]] * 5
+    assert 1 <= _Counted.loads <= 2 and len({r[1] for r in out}) == _Counted.loads
 
 
 @pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
