@@ -447,7 +447,7 @@ def simulate(model: HalfVehicle, t, wheel_inputs: dict, wheel_velocities: dict |
         outputs = [outputs]
     outputs = list(outputs)
     sys = model.statespace(inputs=names, outputs=outputs, input_form="velocity")
-    y = simulate_system(sys, t, vel)
+    y = np.asarray(simulate_system(sys, t, vel))     # a plain array (python-control's loses its labels when pickled)
     if not np.all(np.isfinite(y)):
         raise ParameterError("the response overflowed (non-finite accelerations); expected vehicle "
                              "parameters and inputs of realistic magnitude")

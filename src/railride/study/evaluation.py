@@ -615,7 +615,7 @@ def paper_reproduction(params) -> PaperReproduction:
     from ..vehicle.parameters import VehicleParameters
 
     instance_of("params", params, VehicleParameters)
-    return PaperReproduction(*[fn(params, **options) for fn, options, _ in _PAPER_PARTS])
+    return PaperReproduction(*[fn(params, **options) for fn, options in _PAPER_PARTS])
 
 
 def _audit(params):
@@ -631,11 +631,8 @@ def _reproduce(params, **options):
 
 
 #: The three parts of :func:`paper_reproduction` (the fields of :class:`PaperReproduction`), as
-#: (function, options, on an executor): the audit and the frequency-domain reproduction are a task
-#: each; the time-domain reproduction stays in this process (its python-control time responses
-#: lose their signal labels when pickled).
-_PAPER_PARTS = ((_audit, {}, True), (_reproduce, {}, False),
-                (_reproduce, {"formulation": "paper", "time_domain": False}, True))
+#: (function, options): one task each on an executor.
+_PAPER_PARTS = ((_audit, {}), (_reproduce, {}), (_reproduce, {"formulation": "paper", "time_domain": False}))
 
 
 def _optimization_part(study: Study, params):
@@ -883,8 +880,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     # speed (needed first here), the spectra, the active designs; this process meanwhile computes
     # the comfort values the curves do not hold. Serially each part is computed where its result
     # is asked for, in the order as before: the numbers and the progress calls are the same.
-    paper_tasks = [_submit(executor if pooled else None, fn, study.vehicle, **options)
-                   for fn, options, pooled in _PAPER_PARTS] \
+    paper_tasks = [_submit(executor, fn, study.vehicle, **options) for fn, options in _PAPER_PARTS] \
         if study.includes_reproduction and "paper" in parts else None
     opt_task = _submit(executor, _optimization_part, study, params[study.designs[0].name]) \
         if study.optimization is not None and "optimization" in parts else None
@@ -899,10 +895,6 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
                      for name, m in (models.items() if psd_signals or outputs else ())}
     active_tasks = _active_submit(study, params[study.designs[0].name], executor) \
         if study.active is not None and "active" in parts else None
-    if executor is not None and paper_tasks is not None:
-        for task in paper_tasks:            # what stays in this process, while the executor starts
-            if isinstance(task, _Deferred):
-                task.result()
     comfort = []
     for name, m in models.items():
         for track in study.case.tracks:
