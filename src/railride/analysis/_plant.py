@@ -163,9 +163,12 @@ class _Plant:
 
     ``system``: a :class:`~railride.vehicle.linear_model.LinearModel`, or a
     StateSpace whose inputs include the track inputs of the half-vehicle of
-    ``params`` (its wheel geometry). ``shared``: a :class:`_Responses` of
-    the same StateSpace, to share one eigendecomposition and the grids'
-    resolvents between its outputs.
+    ``params`` (its wheel geometry) and, optionally, all their derivatives
+    ``<input>_dot`` (a closed loop on a plant with a wheel-velocity
+    feedthrough: ``x' = A x + B u + B_d u'``, ``y = C x + D u + D_d u'``,
+    each velocity driven as the derivative of its wheel's displacement).
+    ``shared``: a :class:`_Responses` of the same StateSpace, to share one
+    eigendecomposition and the grids' resolvents between its outputs.
     """
 
     def __init__(self, system, output, params=None, shared=None):
@@ -189,6 +192,12 @@ class _Plant:
                                  f"{', '.join(ins)}; missing {', '.join(missing)}")
             self._iout = labels.index(output)
             self._iin = [ins.index(u) for u in self.track_inputs]
+            rates = [f"{u}_dot" for u in self.track_inputs]
+            present = [u for u in rates if u in ins]
+            if present and len(present) != len(rates):
+                raise ModelError(f"system inputs: expected all of {', '.join(rates)} or none, got "
+                                 f"{', '.join(present)}")
+            self._irate = [ins.index(u) for u in present]
             self.unit = ""
         elif isinstance(system, LinearModel):
             self.kind = "model"
@@ -227,7 +236,13 @@ class _Plant:
         idx = [ins.index(u) for u in inputs]
         if self._shared is None:
             self._shared = _Responses(s)
-        return self._shared.response([self._iout], idx, f)[0]
+        H = self._shared.response([self._iout], idx, f)[0]
+        if self._irate:            # a track input drives its derivative input too: + j w H_dot
+            rated = [(k, ins.index(f"{u}_dot")) for k, u in enumerate(inputs) if u in self.track_inputs]
+            if rated:
+                rows, cols = zip(*rated)
+                H[list(rows)] += 1j * _TWO_PI * f * self._shared.response([self._iout], list(cols), f)[0]
+        return H
 
     def branch(self):
         """(A, Bu, Bud, C, Du, Dud): y = C x + Du u + Dud u', x' = A x + Bu u + Bud u'."""
@@ -240,6 +255,8 @@ class _Plant:
         s = self.system
         A, B, C, D = (np.asarray(m, float) for m in (s.A, s.B, s.C, s.D))
         Bu = B[:, self._iin]
+        if self._irate:
+            return A, Bu, B[:, self._irate], C[[self._iout]], D[self._iout, self._iin], D[self._iout, self._irate]
         return A, Bu, np.zeros_like(Bu), C[[self._iout]], D[self._iout, self._iin], np.zeros(len(self._iin))
 
     def poles(self) -> np.ndarray:
