@@ -404,7 +404,6 @@ def test_actuated_plant_carries_internal_states():
     value, as for the passive realization.
     """
     from railride.active.plants import actuated_plant
-    from railride._errors import ControllerError
 
     group, expr, z = CASES["maxwell"]
     p = VehicleParameters(networks={group: expr})
@@ -422,13 +421,12 @@ def test_actuated_plant_carries_internal_states():
         ref = s ** 2 * np.linalg.solve(D, -a)[2]
         got = (C[i] @ np.linalg.solve(s * np.eye(A.shape[0]) - A, Bu[:, 0]) + Du[i, 0])
         assert got == pytest.approx(ref, rel=1e-8, abs=1e-12)
-    with pytest.raises(ControllerError, match="improper"):
-        actuated_plant(HalfVehicle(VehicleParameters(networks={"secondary_vertical": CASES["inerter"][1]})),
-                       "secondary-vertical")
+    assert plant.E_w is None                  # springs and dampers: the displacement form
 
 
 def test_parallel_inerter_is_improper_and_a_sprung_one_is_not():
-    """Why the active plants refuse a parallel secondary inerter, and take one behind a spring.
+    """Why the active plants take a parallel secondary inerter in the wheel-velocity form, and one
+    behind a spring in the displacement form.
 
     From the dynamic-stiffness solve here (no states): the body pitch
     acceleration per metre of z_w1 grows like f at high frequency with an
@@ -438,7 +436,7 @@ def test_parallel_inerter_is_improper_and_a_sprung_one_is_not():
     z_w1 -> theta_c_ddot (force zero) match the solve to 1e-8.
     """
     from railride.active.plants import actuated_plant
-    from railride._errors import ControllerError
+    from railride._errors import ModelError
 
     sprung = "parallel(spring(k_2z), damper(c_2z), series(spring(1.0e6), inerter(500.0)))"
     laws = {"inerter": lambda s, p: p.k_2z + p.c_2z * s + 2000.0 * s ** 2,
@@ -460,9 +458,11 @@ def test_parallel_inerter_is_improper_and_a_sprung_one_is_not():
     assert hi[1] / hi[0] == pytest.approx(10.0, rel=1e-2)              # ~ f: improper
     lo = [abs(solve(laws["sprung"], 2j * np.pi * f, None)) for f in (1e3, 1e4)]
     assert lo[1] / lo[0] < 1.01                                          # bounded: proper
-    with pytest.raises(ControllerError, match="improper"):
-        actuated_plant(HalfVehicle(VehicleParameters(networks={"secondary_vertical": CASES["inerter"][1]})),
-                       "secondary-vertical")
+    parallel = actuated_plant(HalfVehicle(VehicleParameters(networks={"secondary_vertical": CASES["inerter"][1]})),
+                              "secondary-vertical")
+    assert np.any(parallel.velocity_matrix("theta_c_ddot"))             # the u_dot term (tests/active)
+    with pytest.raises(ModelError, match="improper"):
+        parallel.statespace(["theta_c_ddot"], input_form="displacement")
     plant = actuated_plant(HalfVehicle(VehicleParameters(networks={"secondary_vertical": sprung})),
                            "secondary-vertical")
     i = plant.outputs.index("theta_c_ddot")

@@ -9,7 +9,7 @@ import scipy.linalg
 from .._errors import ControllerError
 from .._validate import instance_of, real_number
 from .plants import ActuatedPlant
-from .problem import ControllerDesign, _siso_track_filter, _with_track_states, evaluation_outputs
+from .problem import ControllerDesign, _siso_track_filter, _with_track_states, closed_loop_system, evaluation_outputs
 from .lqr import _require_pbh, lqr_design, lqr_gain
 
 __all__ = ['ACCELEROMETER_NOISE', 'DEFLECTION_SENSOR_NOISE', 'lqg_design', 'sensor_noise_rms', 'DEFAULT_MEASUREMENTS']
@@ -90,7 +90,11 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
     Ae, Be, Ge, Ct = _with_track_states(prob, tf)
     nt = Ae.shape[0] - nd
     Cm, Dmw, Dmu = plant.output_matrices(measurements)
-    Cme = np.hstack([Cm, np.zeros((len(measurements), nd - plant.nstates)), Dmw @ Ct])
+    Emw = plant.velocity_matrix(measurements)     # zero unless the plant takes the wheel velocities
+    Cmt = Dmw @ Ct
+    if plant.E_w is not None:                     # w_dot = Ct At x_t (relative degree two, checked above)
+        Cmt = Cmt + Emw @ Ct @ scipy.linalg.block_diag(*[tf.A] * nw)
+    Cme = np.hstack([Cm, np.zeros((len(measurements), nd - plant.nstates)), Cmt])
     dens = np.array([accelerometer_noise if o.endswith("_ddot") else deflection_noise
                      for o in measurements])
     RN = np.diag(dens ** 2 / 2.0)     # two-sided intensity of a one-sided density
@@ -119,7 +123,9 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
     Bcl = np.vstack([Bw, L @ Dmw])
     Ccl = np.hstack([Ce, -Deu @ Ke])
     Bn = np.vstack([np.zeros((plant.nstates, len(measurements))), L])
-    cl = control.ss(Acl, Bcl, Ccl, Dew, inputs=list(plant.track_inputs), outputs=outs, name="closed_loop_lqg")
+    # the wheel velocities (a plant with E_w) reach the loop through the measurements and the outputs
+    Bd = np.vstack([np.zeros((plant.nstates, nw)), L @ Emw])
+    cl = closed_loop_system(plant, Acl, Bcl, Ccl, Dew, "closed_loop_lqg", outs, Bd, plant.velocity_matrix(outs))
     info = {"kalman_gain": L, "measurements": tuple(measurements), "measurement_noise_intensity": RN,
             "noise_input": Bn, "estimator": {"A": Ae, "B": Be, "G": Ge, "C": Cme, "D": Dmu}}
     return ControllerDesign("lqg", plant, cl, Ke, prob, float(rho), info)

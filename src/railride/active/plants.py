@@ -15,6 +15,28 @@ displacement input form with the vertical wheel inputs ``z_w1..z_w4`` (see
 not outputs of the plant (they are improper from wheel displacements); body
 accelerations, displacements, velocities and deflections are.
 
+Wheel-velocity input form (element networks with an inerter between bogie
+and body, e.g. ``parallel(spring(k_2z), damper(c_2z), inerter(b_2z = 2000.0))``):
+the inerter adds ``b g g^T`` to ``M``, coupling the bogie and body rows, so
+``q_ddot = M^-1 (... + C_u u_dot)`` carries the wheel velocity (through the
+primary dampers) into the body accelerations. They are then improper from
+the wheel displacements and proper from the wheel velocities: the plant is
+
+    x' = A x + B_w w + B_u F,   y = C x + D_w w + E_w w_dot + D_u F
+
+(:attr:`ActuatedPlant.E_w`; the states are the model's descriptor
+realization, in which ``w_dot`` enters no state equation), equivalently the
+wheel-velocity input form with the wheel displacements as integrator states
+(:meth:`ActuatedPlant.statespace` with ``input_form="velocity"``), in which
+every output, bogie accelerations included, is proper. The controllers act
+on ``x`` (the integrators are not controllable, they are the track), and the
+closed loops keep the velocity inputs ``z_w1_dot..z_w4_dot`` beside the
+displacements; the random-track evaluation drives both coherently. An
+inerter across the wheel terminal of a primary element (the wheel
+*acceleration* in the bogie equation) is refused by the vehicle model
+itself (:class:`~railride.vehicle.model.HalfVehicle`), so no plant needs a
+wheel-acceleration input.
+
 Flexible car body: ``q`` holds the bending coordinates ``bending_1..N`` after
 the nine rigid DOFs, and ``a`` the elements' bending columns (``-phi_n(+/-l_c)``
 for the secondary vertical elements, ``h_2c phi_n'(+/-l_c)`` for the secondary
@@ -119,6 +141,12 @@ class ActuatedPlant:
         (``q``, ``v_q`` of :meth:`HalfVehicle.statespace`) from the plant's,
         shape (2 (9 + N), nstates); None means the identity. Used to form
         further model outputs (``floor@XI``) on the same states.
+    E_w : numpy.ndarray or None
+        Wheel-velocity feedthrough of the outputs, ``y = ... + E_w w_dot``,
+        rows of :attr:`C` [output unit per m/s]; None (the displacement
+        form: every output proper from the wheel displacements) unless the
+        model has an inerter between bogie and body (see the module
+        docstring).
     """
 
     model: HalfVehicle
@@ -134,6 +162,7 @@ class ActuatedPlant:
     states: tuple
     removed_modes: np.ndarray = field(default_factory=lambda: np.zeros(0))
     state_basis: np.ndarray | None = None
+    E_w: np.ndarray | None = None
 
     @property
     def track_inputs(self) -> tuple[str, ...]:
@@ -153,6 +182,12 @@ class ActuatedPlant:
     @property
     def nstates(self) -> int:
         return self.A.shape[0]
+
+    @property
+    def velocity_inputs(self) -> tuple[str, ...]:
+        """The wheel-velocity inputs ``z_w1_dot..z_w4_dot`` of a plant in the velocity form, else
+        empty. [m/s]"""
+        return tuple(f"{u}_dot" for u in self.track_inputs) if self.E_w is not None else ()
 
     def output_matrices(self, outputs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Rows ``(C, D_w, D_u)`` of the named outputs.
@@ -174,6 +209,27 @@ class ActuatedPlant:
         ModelError
             For a name that is not an output of the plant.
         """
+        return self._rows(outputs)[:3]
+
+    def velocity_matrix(self, outputs) -> np.ndarray:
+        """Rows ``E_w`` of the named outputs: their coefficients of the wheel velocities.
+
+        Zero for a plant in the displacement form (:attr:`E_w` None).
+
+        Parameters
+        ----------
+        outputs : str or sequence of str
+            As :meth:`output_matrices`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (len(outputs), 4). [output unit per m/s]
+        """
+        return self._rows(outputs)[3]
+
+    def _rows(self, outputs):
+        """``(C, D_w, D_u, E_w)`` of the named outputs."""
         if isinstance(outputs, str):
             outputs = [outputs]
         outputs = list(outputs)
@@ -181,26 +237,30 @@ class ActuatedPlant:
         rows = {}
         if extra:
             rows = dict(zip(extra, zip(*self._extra_rows(extra))))
-        C, Dw, Du = [], [], []
+        nw = self.B_w.shape[1]
+        E_all = np.zeros((len(self.outputs), nw)) if self.E_w is None else self.E_w
+        C, Dw, Du, E = [], [], [], []
         for o in outputs:
             if o in rows:
-                c, dw, du = rows[o]
+                c, dw, du, e = rows[o]
             else:
                 i = self.outputs.index(o)
-                c, dw, du = self.C[i], self.D_w[i], self.D_u[i]
+                c, dw, du, e = self.C[i], self.D_w[i], self.D_u[i], E_all[i]
             C.append(c)
             Dw.append(dw)
             Du.append(du)
-        n, nw, nu = self.nstates, self.B_w.shape[1], self.B_u.shape[1]
+            E.append(e)
+        n, nu = self.nstates, self.B_u.shape[1]
         return (np.array(C).reshape(len(outputs), n), np.array(Dw).reshape(len(outputs), nw),
-                np.array(Du).reshape(len(outputs), nu))
+                np.array(Du).reshape(len(outputs), nu), np.array(E).reshape(len(outputs), nw))
 
     def _extra_rows(self, names):
         """Rows of model outputs that are not in :attr:`outputs` (e.g. ``floor@3``)."""
         bad = [o for o in names if not (isinstance(o, str) and self.model.has_output(o))]
+        velocity = self.E_w is not None
         if not bad:
             try:
-                C, Dw, Du = _model_output_rows(self.model, self.actuators, names)
+                C, Dw, Du, E = _model_output_rows(self.model, self.actuators, names, velocity)
             except ModelError:                     # improper from the wheel displacements
                 bad = [o for o in names if not self.model.is_proper(o, list(self.track_inputs))]
                 if not bad:  # pragma: no cover - every other model error was checked above
@@ -212,27 +272,55 @@ class ActuatedPlant:
                 f"or floor@XI (XI in m from the body centre, positive towards bogie 1)")
         if self.state_basis is not None:
             C = C @ self.state_basis
-        return C, Dw, Du
+        return C, Dw, Du, E
 
-    def statespace(self, outputs=None) -> control.StateSpace:
+    def statespace(self, outputs=None, input_form: str | None = None) -> control.StateSpace:
         """The plant as a named python-control system.
-
-        Inputs ``z_w1..z_w4`` [m] then the force inputs [N].
 
         Parameters
         ----------
         outputs : sequence of str, optional
             Output names (default all of :attr:`outputs`).
+        input_form : {"displacement", "velocity"}, optional
+            ``"displacement"``: inputs ``z_w1..z_w4`` [m] then the force
+            inputs [N]; refused for outputs with a wheel-velocity
+            feedthrough (:attr:`E_w`). ``"velocity"``: inputs
+            ``z_w1_dot..z_w4_dot`` [m/s] then the forces, with the wheel
+            displacements appended as integrator states (every output
+            proper). Default: ``"velocity"`` for a plant with :attr:`E_w`,
+            else ``"displacement"``.
 
         Returns
         -------
         control.StateSpace
+
+        Raises
+        ------
+        ModelError
+            For an unknown form, or an output improper from the wheel
+            displacements in the displacement form.
         """
         outputs = list(self.outputs if outputs is None else outputs)
-        C, Dw, Du = self.output_matrices(outputs)
-        return control.ss(self.A, np.hstack([self.B_w, self.B_u]), C, np.hstack([Dw, Du]),
-                          states=list(self.states), inputs=list(self.track_inputs) + list(self.force_inputs),
-                          outputs=[signal_name(o) for o in outputs], name=f"plant_{self.layout}")
+        if input_form is None:
+            input_form = "displacement" if self.E_w is None else "velocity"
+        C, Dw, Du, E = self._rows(outputs)
+        names = dict(states=list(self.states), outputs=[signal_name(o) for o in outputs], name=f"plant_{self.layout}")
+        if input_form == "displacement":
+            bad = [o for o, row in zip(outputs, E) if np.any(row != 0.0)]
+            if bad:
+                raise ModelError(f"output {bad[0]!r}: improper from the wheel displacements (a wheel-velocity "
+                                 f"feedthrough through an inerter between bogie and body); expected "
+                                 f"input_form='velocity'")
+            return control.ss(self.A, np.hstack([self.B_w, self.B_u]), C, np.hstack([Dw, Du]),
+                              inputs=list(self.track_inputs) + list(self.force_inputs), **names)
+        if input_form != "velocity":
+            raise ModelError(f"input_form: expected 'displacement' or 'velocity', got {input_form!r}")
+        n, k, m = self.nstates, self.B_w.shape[1], self.B_u.shape[1]
+        A = np.block([[self.A, self.B_w], [np.zeros((k, n + k))]])
+        B = np.block([[np.zeros((n, k)), self.B_u], [np.eye(k), np.zeros((k, m))]])
+        names["states"] = names["states"] + list(self.track_inputs)
+        return control.ss(A, B, np.hstack([C, Dw]), np.hstack([E, Du]),
+                          inputs=[f"{u}_dot" for u in self.track_inputs] + list(self.force_inputs), **names)
 
 
 def actuated_plant(model: HalfVehicle | None = None, layout: str = "secondary-vertical") -> ActuatedPlant:
@@ -271,23 +359,28 @@ def actuated_plant(model: HalfVehicle | None = None, layout: str = "secondary-ve
         raise ControllerError(
             f"actuators: unknown layout {describe(layout)}; expected one of {', '.join(ACTUATOR_LAYOUTS)}")
     actuators = ACTUATOR_LAYOUTS[layout]
+    velocity = False
     if model.params.networks is not None:
         # An inerter between the bogie and the body (e.g. in parallel with the secondary spring)
         # couples their rows of M: q_ddot = M^-1 (... + C_u u_dot) then carries the wheel velocity
         # (through the primary dampers) into the body, so its accelerations are improper from the
-        # wheel displacements of the plant. An inerter behind a spring keeps them proper.
+        # wheel displacements: the plant takes the wheel velocities too (module docstring). An
+        # inerter behind a spring keeps them proper, and the plant in the displacement form.
         body = [o for o in ("z_c_ddot", "theta_c_ddot") if model.has_output(o)]
-        if np.any(model.improper_term(body, list(model.track_inputs)) != 0):
-            raise ControllerError(
-                f"networks: an inerter between bogie and body makes the body accelerations improper from the "
-                f"wheel displacements of the active plants, got "
-                f"{'; '.join(f'{g} = {e}' for g, e in model.params.networks.changed().items())}; expected "
-                f"networks whose inerters sit behind a spring, e.g. parallel(spring(k_2z), damper(c_2z), "
-                f"series(spring(1.0e6), inerter(500.0))), or springs and dampers only (docs/networks.md)")
-    passive = model.statespace(inputs=list(model.track_inputs), input_form="displacement")
-    A, B_w = np.asarray(passive.A), np.asarray(passive.B)
-    names = list(passive.output_labels)
-    C_p, D_p, D_pu = _model_output_rows(model, actuators, names)
+        velocity = bool(np.any(model.improper_term(body, list(model.track_inputs)) != 0))
+    track = list(model.track_inputs)
+    if velocity:
+        full = model.statespace(inputs=track, input_form="velocity")   # every output; states + wheel integrators
+        nx = full.nstates - len(track)
+        A, B_w = np.asarray(full.A)[:nx, :nx], np.asarray(full.A)[:nx, nx:]
+        names = list(full.output_labels)
+        states = tuple(full.state_labels)[:nx]
+    else:
+        passive = model.statespace(inputs=track, input_form="displacement")
+        A, B_w = np.asarray(passive.A), np.asarray(passive.B)
+        names = list(passive.output_labels)
+        states = tuple(passive.state_labels)
+    C_p, D_p, D_pu, E_p = _model_output_rows(model, actuators, names, velocity)
     # states [q, v] (and, with element networks, [q_I, v_I, r_J]: massive coordinates, then massless
     # internal nodes, on which no actuator acts): the force enters the velocity states of the massive ones
     massive = _massive(model)
@@ -299,7 +392,7 @@ def actuated_plant(model: HalfVehicle | None = None, layout: str = "secondary-ve
     C = np.vstack([C_p, np.zeros((na, nx))])
     D_w = np.vstack([D_p, np.zeros((na, len(model.track_inputs)))])
     D_u = np.vstack([D_pu, np.eye(na)])
-    states = tuple(passive.state_labels)
+    E_w = np.vstack([E_p, np.zeros((na, len(model.track_inputs)))]) if velocity else None
 
     # Drop rigid-body modes that no input can excite (exact for every output). With the identity as
     # the output matrix the reduction returns the basis x = R xi of the kept coordinates (C R is
@@ -311,7 +404,7 @@ def actuated_plant(model: HalfVehicle | None = None, layout: str = "secondary-ve
     if reduced:
         states = tuple(f"mode_{i}" for i in range(A.shape[0]))
     return ActuatedPlant(model, layout, actuators, A, B_w, B_u, tuple(outputs), C, D_w, D_u,
-                         states, removed, basis if reduced else None)
+                         states, removed, basis if reduced else None, E_w)
 
 
 def _force_accelerations(model: HalfVehicle, actuators) -> np.ndarray:
@@ -341,16 +434,27 @@ def _massive(model) -> np.ndarray:
     return np.flatnonzero(np.any(np.asarray(model.M) != 0, axis=1))
 
 
-def _model_output_rows(model: HalfVehicle, actuators, names):
-    """``(C, D_w, D_u)`` of model outputs in the displacement realization's coordinates.
+def _model_output_rows(model: HalfVehicle, actuators, names, velocity=False):
+    """``(C, D_w, D_u, E_w)`` of model outputs in the displacement realization's coordinates.
 
     ``D_u`` is the force's direct part: the output's coefficients of
     ``q_ddot`` (the model's own output rows, so a floor point includes the
-    bending modes) times :func:`_force_accelerations`.
+    bending modes) times :func:`_force_accelerations`. ``velocity``: from
+    the model's wheel-velocity form (network models: the same states, with
+    the wheel displacements appended as integrators), so that ``E_w``, the
+    wheel-velocity feedthrough, may be non-zero; otherwise ``E_w`` is zero
+    and an improper output raises.
     """
-    sys = model.statespace(inputs=list(model.track_inputs), outputs=list(names), input_form="displacement")
-    Ca = model.output_matrices(list(names), list(model.track_inputs))[2]
-    return np.asarray(sys.C), np.asarray(sys.D), Ca @ _force_accelerations(model, actuators)
+    track = list(model.track_inputs)
+    Ca = model.output_matrices(list(names), track)[2]
+    D_u = Ca @ _force_accelerations(model, actuators)
+    if velocity:
+        sys = model.statespace(inputs=track, outputs=list(names), input_form="velocity")
+        nx = sys.nstates - len(track)
+        C = np.asarray(sys.C)
+        return C[:, :nx], C[:, nx:], D_u, np.asarray(sys.D)
+    sys = model.statespace(inputs=track, outputs=list(names), input_form="displacement")
+    return np.asarray(sys.C), np.asarray(sys.D), D_u, np.zeros((len(names), len(track)))
 
 
 def remove_unreachable_marginal_modes(A, B, C):

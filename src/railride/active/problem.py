@@ -13,7 +13,7 @@ from .._validate import describe, instance_of, real_array, real_number
 from .._lti import tf_realization
 from .plants import ActuatedPlant
 
-__all__ = ['FORCE_SCALE_N', 'DEFLECTION_SCALE_M', 'DesignProblem', 'ControllerDesign', 'default_performance', 'design_problem', 'passive_design', 'evaluation_outputs', 'COSTS', 'DEFAULT_COST', 'cost_performance', 'FEEDBACK_STATES', 'physical_state_shift']
+__all__ = ['FORCE_SCALE_N', 'DEFLECTION_SCALE_M', 'DesignProblem', 'ControllerDesign', 'default_performance', 'design_problem', 'passive_design', 'evaluation_outputs', 'COSTS', 'DEFAULT_COST', 'cost_performance', 'FEEDBACK_STATES', 'physical_state_shift', 'closed_loop_system']
 
 
 #: Reference actuator force of the cost, ``F_ref``. [N]
@@ -225,6 +225,11 @@ class DesignProblem:
         Weights on the forces and on the actuated deflections. [-]
     filter : control.StateSpace or None
         One SISO weighting filter (copied per performance output).
+    B_wd : numpy.ndarray or None
+        Wheel-velocity input matrix of the design state, ``x' = ... + B_wd
+        w_dot`` [per m/s]: the weighting filters driven by outputs with a
+        wheel-velocity feedthrough (a plant with ``E_w``); None when the
+        plant is in the displacement form.
     """
 
     plant: ActuatedPlant
@@ -238,6 +243,7 @@ class DesignProblem:
     rho: float
     deflection_weight: float
     filter: object = None
+    B_wd: np.ndarray | None = None
 
     @property
     def n_filter_states(self) -> int:
@@ -317,11 +323,14 @@ def design_problem(plant: ActuatedPlant, performance=None, weighting="sperling-v
         Dz.append(g * Ddu)
     Cz.append(np.zeros((m, n + nf)))
     Dz.append(math.sqrt(rho) / FORCE_SCALE_N * np.eye(m))
+    B_wd = None
+    if plant.E_w is not None:       # the filters see the outputs' wheel-velocity feedthrough
+        B_wd = np.vstack([np.zeros((n, len(plant.track_inputs))), Bf @ plant.velocity_matrix(names)])
     return DesignProblem(plant, A=np.block([[plant.A, np.zeros((n, nf))], [Bf @ Cy, Af]]),
                          B=np.vstack([plant.B_u, Bf @ Dyu]), B_w=np.vstack([plant.B_w, Bf @ Dyw]),
                          C_z=np.vstack(Cz), D_zu=np.vstack(Dz), performance=dict(performance),
                          weighting=weighting, rho=float(rho), deflection_weight=float(deflection_weight),
-                         filter=filt)
+                         filter=filt, B_wd=B_wd)
 
 
 
@@ -433,8 +442,51 @@ def _state_feedback_loop(plant: ActuatedPlant, prob: DesignProblem | None, K: np
         Bcl, Dcl = Bw - B @ K @ S, Dew - Deu @ K @ S
     elif feedback != "realization":
         raise ControllerError(f"feedback: expected one of {', '.join(FEEDBACK_STATES)}, got {feedback!r}")
-    return control.ss(Acl, Bcl, Ccl, Dcl, inputs=list(plant.track_inputs), outputs=outs,
-                      name=f"closed_loop_{name}")
+    # the gain acts on x (and on S w): the wheel velocity reaches the loop only through B_wd and E_w
+    Bd = None if prob is None else prob.B_wd
+    return closed_loop_system(plant, Acl, Bcl, Ccl, Dcl, f"closed_loop_{name}", outs, Bd,
+                              plant.velocity_matrix(outs))
+
+
+def closed_loop_system(plant: ActuatedPlant, A, B, C, D, name: str, outputs, B_d=None, D_d=None):
+    """A closed loop on ``plant`` as a named system driven by the track.
+
+    ``x' = A x + B w + B_d w_dot``, ``y = C x + D w + D_d w_dot``. For a
+    plant in the displacement form (no :attr:`~ActuatedPlant.E_w`) the
+    inputs are the wheel displacements ``z_w1..z_w4`` alone (``B_d``,
+    ``D_d`` must then be zero or None); for a plant in the wheel-velocity
+    form they are ``z_w1..z_w4`` then ``z_w1_dot..z_w4_dot``, which the
+    random-track evaluation drives coherently (a velocity input is the
+    derivative of the displacement input of the same wheel).
+
+    Parameters
+    ----------
+    plant : ActuatedPlant
+    A, B, C, D : array_like
+        The closed loop's matrices on the wheel displacements. [per m]
+    name : str
+        System name.
+    outputs : sequence of str
+        Output names.
+    B_d, D_d : array_like, optional
+        Wheel-velocity input and feedthrough matrices (default zero). [per m/s]
+
+    Returns
+    -------
+    control.StateSpace
+    """
+    A, B, C, D = (np.asarray(x, dtype=float) for x in (A, B, C, D))
+    k = len(plant.track_inputs)
+    B_d = np.zeros((A.shape[0], k)) if B_d is None else np.asarray(B_d, dtype=float)
+    D_d = np.zeros((C.shape[0], k)) if D_d is None else np.asarray(D_d, dtype=float)
+    if plant.E_w is None:
+        if np.any(B_d != 0) or np.any(D_d != 0):
+            raise ControllerError("closed loop: a wheel-velocity input on a plant in the displacement form; "
+                                  "expected none")
+        return control.ss(A, B, C, D, inputs=list(plant.track_inputs), outputs=list(outputs), name=name)
+    return control.ss(A, np.hstack([B, B_d]), C, np.hstack([D, D_d]),
+                      inputs=list(plant.track_inputs) + list(plant.velocity_inputs), outputs=list(outputs),
+                      name=name)
 
 
 
@@ -479,13 +531,30 @@ def _with_track_states(prob: DesignProblem, tf: control.StateSpace):
 
     Returns ``(A_e, B_e, G_e, C_t)``: ``x_e' = A_e x_e + B_e F + G_e n`` with
     ``x_e = [design state; track states]``, ``n`` four unit white noises and
-    ``w = C_t x_t`` the wheel displacements. [m]
+    ``w = C_t x_t`` the wheel displacements. [m] A problem with a
+    wheel-velocity input (``B_wd``) takes the velocity ``w_dot = C_t A_t
+    x_t`` from the filter states, which needs a filter of relative degree
+    at least two (``C_t B_t = 0``: no white noise in the velocity).
     """
     nd, nw = prob.A.shape[0], len(prob.plant.track_inputs)
     blk = scipy.linalg.block_diag
     At, Bt, Ct = blk(*[tf.A] * nw), blk(*[tf.B] * nw), blk(*[tf.C] * nw)
     nt = At.shape[0]
-    Ae = np.block([[prob.A, prob.B_w @ Ct], [np.zeros((nt, nd)), At]])
+    Bx = prob.B_w @ Ct
+    if prob.B_wd is not None:
+        _require_velocity_filter(tf)
+        Bx = Bx + prob.B_wd @ Ct @ At
+    Ae = np.block([[prob.A, Bx], [np.zeros((nt, nd)), At]])
     Be = np.vstack([prob.B, np.zeros((nt, prob.B.shape[1]))])
     Ge = np.vstack([np.zeros((nd, nw)), Bt])
     return Ae, Be, Ge, Ct
+
+
+def _require_velocity_filter(tf: control.StateSpace):
+    """Raise unless the track filter's velocity ``C A x`` holds no white noise (``C B = 0``)."""
+    A, B, C = (np.asarray(m, float) for m in (tf.A, tf.B, tf.C))
+    scale = max(np.abs(C @ A).max(), 1e-300) * max(np.abs(B).max(), 1e-300)
+    if abs((C @ B).item()) > 1e-12 * scale:
+        raise ControllerError("track_filter: a plant with a wheel-velocity input (an inerter between bogie and "
+                              "body) needs the track velocity as a filter state; expected a shaping filter of "
+                              "relative degree two (as TrackSpectrum.shaping_filter)")

@@ -63,13 +63,22 @@ def _pivot_velocity_row(plant: ActuatedPlant, element: str) -> np.ndarray:
     displacement on the body's DOFs (``z_c +/- l_c theta_c + sum
     phi_n(+/-l_c) q_n``), so its velocity is that combination of the body's
     DOF velocities, which are plant outputs without feedthrough.
+
+    With an inerter between bogie and body the body velocity states are
+    ``q_dot - M^-1 C_u w`` (``M`` couples bogie and body), so the body
+    velocity is ``Cv x + Dvw w`` with ``Dvw`` not zero: the row is ``Cv``
+    on the physical state ``x + S w`` of the closed loop
+    (:func:`~railride.active.problem.physical_state_shift`, exact: ``Cv S
+    = Dvw``), which is the body velocity itself.
     """
     model = plant.model
     a = {e.name: e for e in model.elements}[element].a
     body = [i for i, d in enumerate(model.dofs) if d.endswith("_c") or d.startswith("bending_")]
     terms = [(model.dofs[i], -a[i]) for i in body if a[i] != 0.0]
-    Cv, Dvw, Dvu = plant.output_matrices([f"{d}_dot" for d, _ in terms])
-    if np.any(Dvw) or np.any(Dvu):  # pragma: no cover - body velocities are states in the model
+    names = [f"{d}_dot" for d, _ in terms]
+    Cv, Dvw, Dvu = plant.output_matrices(names)
+    # body velocities are states (plus S w, see above): no force or wheel-velocity feedthrough
+    if (np.any(Dvw) and plant.E_w is None) or np.any(Dvu) or np.any(plant.velocity_matrix(names)):  # pragma: no cover
         raise ControllerError("skyhook: body velocities have a feedthrough; expected none")
     row = 0.0
     for (_, coef), cv in zip(terms, Cv):
