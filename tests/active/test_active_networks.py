@@ -188,7 +188,8 @@ def test_lqr_closed_loop_matches_the_interconnection(plant):
     assert m == 2 and d.max_real_pole < 0
 
 
-@pytest.mark.parametrize("controller", ["lqr-sperling", "skyhook", "lqg", "lqr-track"])
+@pytest.mark.parametrize("controller", ["lqr-sperling", "skyhook", pytest.param("lqg", marks=pytest.mark.slow),
+                                        "lqr-track"])
 def test_closed_loop_rms_frequency_and_covariance_agree(plant, track_filter, controller):
     """Closed-loop RMS by the frequency integral and by the exact lagged-covariance engine.
 
