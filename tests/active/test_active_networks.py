@@ -321,3 +321,23 @@ def test_lqg_closed_loop_matches_the_interconnection(plant, track_filter):
     Ak = est["A"] - L @ est["C"] - (est["B"] - L @ est["D"]) @ Ke
     ref = _closed_by_hand(plant, d.info["measurements"], Ak, L, -Ke, np.zeros((Ke.shape[0], L.shape[1])), OUTS)
     _assert_closed_loop(d, ref, OUTS)
+
+
+def test_vanishing_inerter_recovers_the_plain_vehicle():
+    """A 1e-6 kg parallel inerter: the velocity-form plant (its own realization, E_w, the closed loop's
+    velocity inputs) against the plain vehicle's displacement-form plant, same rho.
+
+    The inerter changes the dynamics by ~b / m_b = 3e-10 relative; the
+    Sperling-weighted floor RMS and the force RMS of the LQR closed loops
+    must agree to 1e-6 (a few digits above that, for the Riccati solves).
+    """
+    tiny = VehicleParameters(networks={"secondary_vertical": "parallel(spring(k_2z), damper(c_2z), inerter(1.0e-6))"})
+    fast = actuated_plant(HalfVehicle(tiny), "secondary-vertical")
+    plain = actuated_plant(HalfVehicle(VehicleParameters()), "secondary-vertical")
+    assert fast.E_w is not None and plain.E_w is None
+    for cost in ("body-acceleration", "sperling-weighted"):
+        a = evaluate_controller(lqr_design(fast, rho=RHO, cost=cost), TRACK, SPEED)
+        b = evaluate_controller(lqr_design(plain, rho=RHO, cost=cost), TRACK, SPEED)
+        for o in ("z_front_ddot", "z_centre_ddot", "z_rear_ddot"):
+            assert a.sperling_rms[o] == pytest.approx(b.sperling_rms[o], rel=1e-6), (cost, o)
+        assert a.actuator_force_rms_n == pytest.approx(b.actuator_force_rms_n, rel=1e-6), cost
