@@ -57,7 +57,10 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
         bogies and the deflections of the secondary suspensions. Bogie
         accelerometers are not used: from wheel displacements their signals
         are improper (the primary dampers pass the track velocity), so they
-        are not outputs of the displacement-form plant.
+        are not outputs of the displacement-form plant; a plant in the
+        wheel-velocity form (an inerter between bogie and body) has them
+        and may measure them (the estimator takes the track velocity from
+        the shaping filter's states).
     accelerometer_noise : float
         One-sided noise density of each accelerometer (outputs ``*_ddot``). [m/s^2/sqrt(Hz)]
     deflection_noise : float
