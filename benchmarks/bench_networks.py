@@ -16,7 +16,7 @@ stage designs (weights U(0.05, 3)), it times
   (a damper on end mounts of 5 MN/m: two massless internal nodes; the
   symmetry blocks of the network model, a batched descriptor realization and
   one eigendecomposition per seen block and design,
-  :mod:`railride.analysis._network_batch`),
+  :mod:`railride.analysis.batched._networks`),
 
 interleaved with the reference per-design loop of :mod:`_reference`
 ``--repeats`` times (reference, plain, maxwell, ...), and takes the median
@@ -51,8 +51,9 @@ import json, statistics, sys, time
 import numpy as np
 sys.path.insert(0, {here!r})
 from _reference import reference_us_per_design
-from railride.analysis.batch import ResponseEvaluator, TrackCase
-from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
+from railride.analysis.batched.evaluator import ResponseEvaluator
+from railride.analysis.cases import TrackCase
+from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients
 from railride.vehicle.networks import Networks
 from railride.vehicle.parameters import VehicleParameters
 clock = time.perf_counter if {wall!r} else time.process_time

@@ -5,7 +5,7 @@ Usage::
     .venv/bin/python benchmarks/bench_scaling.py [--quick] [--out benchmarks/figures/scaling.png]
 
 Coherent ERRI-low at 120 km/h, exact residue engine
-(:class:`railride.analysis.batch.ResponseEvaluator`, ``method="residue"``),
+(:class:`railride.analysis.batched.evaluator.ResponseEvaluator`, ``method="residue"``),
 random stage weights U(0.05, 3) on the rigid-body car. Measured:
 
 1. wall time against the number of designs (serial, and 2 processes with
@@ -36,8 +36,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _reference import REFERENCE_US, reference_us_per_design  # noqa: E402
 
-from railride.analysis.affine import AffineHalfVehicle, stage_coefficients  # noqa: E402
-from railride.analysis.batch import ResponseEvaluator, TrackCase  # noqa: E402
+from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients  # noqa: E402
+from railride.analysis.batched.evaluator import ResponseEvaluator  # noqa: E402
+from railride.analysis.cases import TrackCase  # noqa: E402
 
 OUTPUTS = ("theta_c_ddot", "z_c_ddot", "z_front_ddot", "z_rear_ddot", "z_b1_ddot", "theta_b1_ddot",
            "z_b2_ddot", "theta_b2_ddot")

@@ -37,8 +37,9 @@ from railride.vehicle.model import HalfVehicle
 from railride.vehicle.parameters import VehicleParameters
 from railride.analysis.random_response import track_response_rms
 from railride.analysis.time_simulation import simulate, sine_input, time_vector
-from railride.analysis.batch import ResponseEvaluator, TrackCase
-from railride.analysis.affine import stage_coefficients
+from railride.analysis.batched.evaluator import ResponseEvaluator
+from railride.analysis.cases import TrackCase
+from railride.analysis.batched.affine import stage_coefficients
 from railride.design.sweeps import sweep
 
 

@@ -47,8 +47,9 @@ import json, statistics, sys, time
 import numpy as np
 sys.path.insert(0, {here!r})
 from _reference import reference_us_per_design
-from railride.analysis.batch import ResponseEvaluator, TrackCase
-from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
+from railride.analysis.batched.evaluator import ResponseEvaluator
+from railride.analysis.cases import TrackCase
+from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients
 from railride.vehicle.parameters import VehicleParameters
 clock = time.perf_counter if {wall!r} else time.process_time
 model = {model!r}

@@ -84,8 +84,9 @@ def _track(rows, quick):
 def _accuracy(rows, quick):
     import numpy as np
 
-    from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
-    from railride.analysis.batch import ResponseEvaluator, TrackCase
+    from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients
+    from railride.analysis.batched.evaluator import ResponseEvaluator
+    from railride.analysis.cases import TrackCase
     from railride.analysis.random_response import track_response_rms
     from railride.vehicle.car_body import CarBody
     from railride.vehicle.model import HalfVehicle

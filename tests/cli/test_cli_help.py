@@ -105,7 +105,7 @@ def test_registered_choices_equal_the_library():
     from railride.active.lqr import TRACK_VELOCITY_BANDWIDTH_HZ
     from railride.active.plants import ACTUATOR_LAYOUTS
     from railride.active.tuning import CONTROLLERS
-    from railride.analysis.batch import CASES
+    from railride.analysis.cases import CASES
     from railride.analysis.random_response import RIDE_METHODS
     from railride.cli import _choices
     from railride.comfort.filters import weighting_names

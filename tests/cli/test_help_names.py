@@ -46,7 +46,7 @@ def test_help_names_the_indices_that_apply():
 def test_pareto_axis_names_the_index(objective, label):
     import matplotlib.pyplot as plt
 
-    from railride.analysis.batch import SineCase
+    from railride.analysis.cases import SineCase
     from railride.design.damper_problem import DamperProblem
     from railride.design.optimization import grid_search
     from railride.design.pareto import pareto_front

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from railride._errors import OptimizationError
-from railride.analysis.batch import TrackCase
+from railride.analysis.cases import TrackCase
 from railride.analysis.random_response import ride_metric
 from railride.design.damper_problem import DamperProblem, parse_variables
 from railride.design.sweeps import sweep

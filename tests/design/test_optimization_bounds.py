@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import railride as rr
-from railride.analysis.batch import TrackCase
+from railride.analysis.cases import TrackCase
 from railride.analysis.random_response import track_response_rms
 from railride.design.damper_problem import MIN_PRIMARY_WEIGHT, DamperProblem, default_bounds
 from railride.design.optimization import optimize_dampers

@@ -8,7 +8,7 @@ from railride.design.damper_problem import MEASURES, DamperProblem, parse_bounds
 from railride.design.optimization import optimize_dampers
 from railride.design.pareto import pareto_front
 from railride.comfort.indices import ride_index
-from railride.analysis.batch import SineCase, TrackCase
+from railride.analysis.cases import SineCase, TrackCase
 from railride.design.sweeps import sweep
 
 # The optimizer's answer may not be worse than the best point of a brute-force

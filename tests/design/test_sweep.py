@@ -10,8 +10,10 @@ from railride.vehicle.model import HalfVehicle
 from railride.vehicle.parameters import VehicleParameters
 from railride.analysis.time_simulation import simulate, sine_input, time_vector
 from railride.comfort.indices import ride_index
-from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
-from railride.analysis.batch import GridEvaluator, ResponseEvaluator, SineCase, TrackCase
+from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients
+from railride.analysis.batched.grid import GridEvaluator
+from railride.analysis.batched.evaluator import ResponseEvaluator
+from railride.analysis.cases import SineCase, TrackCase
 from railride.design.sweeps import sweep
 from railride.comfort.filters import weighting_response
 
@@ -187,7 +189,7 @@ TRACK_RTOL = 2e-4
                                               ("deflection_x2_front", None)])
 def test_track_sweep_equals_covariance_reference(output, weighting):
     from railride.analysis.random_response import track_response_rms
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     ev = ResponseEvaluator([(output, weighting)], TrackCase("erri-low", 120.0))
     theta = stage_coefficients(ev.model.base, [d[0] for d in TRACK_DESIGNS], [d[1] for d in TRACK_DESIGNS])
@@ -214,7 +216,7 @@ def test_track_modal_path_equals_direct_path():
     # Two paths of the grid ("frequency") engine: modal form (eigendecomposition)
     # and the direct solve used for ill-conditioned designs. Forcing every design to
     # the direct path (cond_limit=0) must give the same RMS to roundoff (rtol 1e-8).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     signals = ["theta_c_ddot", "theta_b2_ddot", "damper_force_x2_rear"]
     ev = ResponseEvaluator(signals, TrackCase("erri-low", 80.0), method="frequency")
@@ -234,7 +236,7 @@ def test_grid_engine_is_the_ride_engine(track, speed, output, weighting):
     # track_response_rms(method="frequency"). Only the responses differ (modal
     # form vs the model's direct solve): roundoff, observed <= 2e-14; rtol 1e-10.
     from railride.analysis.random_response import track_response_rms
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     ev = ResponseEvaluator([(output, weighting)], TrackCase(track, speed), method="frequency")
     got = ev.rms(ev.model.base[None])[0, 0]
@@ -252,7 +254,7 @@ def test_residue_variance_first_order_closed_form():
     # T_i = c_i / (s + a): the undelayed branch outputs have autocovariance
     # c_i c_j e^(-a |d|) / (2 a) (Fourier pair of 1/(w^2 + a^2)), so by hand
     # var = sum_ij c_i c_j e^(-a |tau_i - tau_j|) / (2 a). Roundoff only: rtol 1e-13.
-    from railride.analysis.residue import residue_variance
+    from railride.analysis.batched.partial_fractions import residue_variance
 
     a, c, tau = 3.0, np.array([1.0, -0.5, 2.0, 0.25]), np.array([0.0, 0.1, 0.7, 0.8])
     want = sum(c[i] * c[j] * np.exp(-a * abs(tau[i] - tau[j])) for i in range(4) for j in range(4)) / (2 * a)
@@ -265,7 +267,7 @@ def test_residue_variance_oscillator_lagged_covariance():
     # textbook R(0) = 1/(4 zeta w^3), R(d) = R(0) e^(-zeta w d) (cos w_d d +
     # zeta w / w_d sin w_d d); var = 2 R(0) + 2 R(d). Complex residues
     # +-1/(2 j w_d) at -zeta w +- j w_d. Roundoff only: rtol 1e-12.
-    from railride.analysis.residue import residue_variance
+    from railride.analysis.batched.partial_fractions import residue_variance
 
     w, z, d = 2 * np.pi * 1.3, 0.07, 0.4
     wd = w * np.sqrt(1 - z ** 2)
@@ -283,7 +285,7 @@ def test_residue_variance_oscillator_lagged_covariance():
     ([[-1.0]], [[[1.0]]], [np.nan], "delays"),
 ])
 def test_residue_variance_bad_input(poles, residues, delays, match):
-    from railride.analysis.residue import residue_variance
+    from railride.analysis.batched.partial_fractions import residue_variance
 
     with pytest.raises(ParameterError, match=match):
         residue_variance(poles, residues, delays)
@@ -315,7 +317,7 @@ RESIDUE_RTOL = 1e-7
                                               ("z_front_ddot", "sperling-vertical"), ("z_front_ddot", None),
                                               ("theta_b1_ddot", None), ("deflection_x2_front", None)])
 def test_residue_engine_equals_covariance(monkeypatch, output, weighting, speed):
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     _no_fallback(monkeypatch)
     designs = TRACK_DESIGNS if speed == 120.0 else TRACK_DESIGNS[:3]     # (0, 0) among them
@@ -350,7 +352,7 @@ def test_residue_engine_single_zero_coefficients(monkeypatch, formulation):
     # c > 0 leaves a simple zero eigenvalue (a free position, damped velocity)
     # that the pitch acceleration does not see; c = 0 with k > 0 an undamped
     # spring. Exact against ride.py's covariance method (RESIDUE_RTOL).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     _no_fallback(monkeypatch)
     am = AffineHalfVehicle(formulation=formulation)
@@ -368,7 +370,7 @@ def test_rigid_body_modes_are_projected_out():
     # leave body and both bogies free (3: 18 - 2*3 = 12 states); primary 0
     # alone the whole vehicle (1: 16 states); secondary 0 alone the body
     # (1: 16); both > 0 none (18).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     ev = ResponseEvaluator(["theta_c_ddot"], TrackCase("erri-low", 120.0))
     theta = stage_coefficients(ev.model.base, [0.0, 0.0, 1.0, 1.0], [0.0, 1.0, 0.0, 1.0])
@@ -385,14 +387,15 @@ def test_residue_fallback_on_coincident_poles(monkeypatch):
     # accuracy test sends the design to the grid engine (tolerance TRACK_RTOL).
     import importlib
 
-    sw = importlib.import_module("railride.analysis.batch")
+    sw = importlib.import_module("railride.analysis.batched.grid")
+    pf = importlib.import_module("railride.analysis.batched.partial_fractions")
 
     calls = []
     grid = sw.GridEvaluator._track_chunk
     monkeypatch.setattr(sw.GridEvaluator, "_track_chunk",
                         lambda self, th: calls.append(th.shape[0]) or grid(self, th))
     speed = 4.54706382 / 0.8246 * 3.6
-    pole = sw.weighting_fractions("sperling-vertical").poles
+    pole = pf.weighting_fractions("sperling-vertical").poles
     assert np.min(np.abs(pole + 0.8246 * speed / 3.6)) < 1e-6
     r = sweep([1.0], [1.0], case=TrackCase("erri-low", speed), output="z_front_ddot", weighting="sperling-vertical")
     assert calls == [1]
@@ -404,7 +407,7 @@ def test_residue_fallback_everything_equals_grid_engine():
     # With an accuracy demand no design can meet (residue_rtol < 0), every design
     # goes to the grid engine: identical numbers to method="frequency" (same code,
     # rtol 1e-13).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     case = TrackCase("erri-low", 120.0)
     signals = [("theta_c_ddot", None), ("z_rear_ddot", "We")]
@@ -418,7 +421,7 @@ def test_unstable_design_is_inf():
     # The paper's printed equations without the longitudinal dampers are
     # unstable (ride.py's covariance method refuses it): the sweep gives inf.
     from railride.analysis.random_response import track_response_rms
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     am = AffineHalfVehicle(formulation="paper")
     theta = np.array([1.0, 0.0, 1.0, 0.0]) * am.base
@@ -431,7 +434,7 @@ def test_unstable_design_is_inf():
 def test_residue_signals_chunks_and_bookkeeping(monkeypatch):
     # Several signals (shared outputs, different weightings) in one evaluator
     # equal one evaluator per signal; chunking changes nothing (rtol 1e-13).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     _no_fallback(monkeypatch)
     case = TrackCase("erri-low", 160.0)
@@ -446,7 +449,7 @@ def test_residue_signals_chunks_and_bookkeeping(monkeypatch):
 
 def test_track_method_selection_and_bad_input():
     from railride._errors import TrackError
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     assert ResponseEvaluator(["theta_c_ddot"], TrackCase("erri-high", 80.0)).method == "residue"
     # FRA has a sharp long-wavelength cut-off: no rational spectrum, the grid
@@ -467,7 +470,7 @@ def test_track_method_selection_and_bad_input():
 
 def test_grid_engine_still_equals_covariance():
     # The previous default (method="frequency") keeps its stated accuracy (TRACK_RTOL).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     ev = ResponseEvaluator([("theta_c_ddot", "We")], TrackCase("erri-low", 120.0), method="frequency")
     theta = stage_coefficients(ev.model.base, [0.0, 1.2], [0.0, 3.0])
@@ -507,7 +510,7 @@ def test_residue_engine_with_bending_modes_agrees_with_covariance():
     # track_response_rms to RESIDUE_RTOL, zero weights included. Skipped on a
     # tree without the flexible car body.
     car_body = pytest.importorskip("railride.vehicle.car_body")
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     for freqs in ((9.0,), (9.0, 21.0)):
         am = AffineHalfVehicle(P.replace(car_body=car_body.CarBody(bending_frequencies=freqs)))
@@ -528,7 +531,7 @@ def test_residue_sum_over_half_the_poles_equals_the_full_sum():
     # real poles and a varying count of them per design, four delayed wheels (two lags
     # coincide, as on a vehicle with two equal bogies). Both are the same formula in exact
     # arithmetic: tolerance 1e-12 relative (roundoff of sums of ~100 terms).
-    from railride.analysis.residue import residue_terms
+    from railride.analysis.batched.partial_fractions import residue_terms
 
     rng = np.random.default_rng(11)
     n, pairs, reals = 40, 5, 4
@@ -548,7 +551,7 @@ def test_residue_sum_over_half_the_poles_equals_the_full_sum():
 def test_modal_inputs_equal_the_inverse_of_the_eigenvectors():
     # (V^-1 B)^T and |V^-1|_F^2 without forming V^-1 equal numpy's inverse of V
     # (random symmetric positive K, C, random B; tolerance 1e-10: the conditioning of V).
-    from railride.analysis.batch import _modal_inputs
+    from railride.analysis.batched._linalg import modal_inputs as _modal_inputs
 
     rng = np.random.default_rng(6)
     X = rng.normal(size=(6, 5, 5))
@@ -576,7 +579,7 @@ def test_cholesky_margin_test_equals_the_smallest_eigenvalue():
     # _exceeds(S, shift) is lambda_min(S) > shift (eigvalsh), for symmetric S with
     # lambda_min at least 1e-6 away from the shift (far above the factorisation's roundoff),
     # including indefinite and singular S.
-    from railride.analysis.batch import _exceeds
+    from railride.analysis.batched._linalg import exceeds as _exceeds
 
     rng = np.random.default_rng(8)
     X = rng.normal(size=(3000, 5, 5))
@@ -596,7 +599,7 @@ def test_skipping_unseen_blocks_changes_nothing(monkeypatch, signals):
     # The residue engine leaves out the blocks no output sees (the body's pitch does not see
     # the bounce-like blocks and vice versa); with every block kept the RMS values are the
     # same to roundoff (1e-10 relative: the terms left out are ~1e-15 of the row).
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     ev = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")
     if len(signals) == 1:
@@ -614,7 +617,7 @@ def test_constant_block_decomposed_once_equals_per_design(monkeypatch):
     # The bounce-like block of the rigid model does not depend on the longitudinal weights:
     # decomposed once and broadcast, the RMS values equal those of one decomposition per
     # design (1e-10 relative: roundoff), zero weights included.
-    from railride.analysis.batch import TrackCase
+    from railride.analysis.cases import TrackCase
 
     signals = ["z_c_ddot", ("z_front_ddot", "sperling-vertical")]
     ev = ResponseEvaluator(signals, TrackCase("erri-low", 120.0), method="residue")

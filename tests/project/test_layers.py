@@ -176,10 +176,10 @@ def test_no_module_imports_a_higher_layer_or_the_root():
 # Synthetic modules on disk, so the checker is shown to fail where it must.
 
 @pytest.mark.parametrize("module, source, expected", [
-    ("railride.vehicle.model", "from ..analysis.batch import X\n", "imports analysis (layer 5) at module level"),
+    ("railride.vehicle.model", "from ..analysis.batched import X\n", "imports analysis (layer 5) at module level"),
     ("railride.vehicle.model", "def f():\n    from ..design import sweeps\n", "imports design (layer 6) inside a function"),
-    ("railride.analysis.batch", "from .. import __version__\n", "imports the package root"),
-    ("railride.analysis.batch", "import railride\n", "imports the package root"),
+    ("railride.analysis.random_response", "from .. import __version__\n", "imports the package root"),
+    ("railride.analysis.random_response", "import railride\n", "imports the package root"),
     ("railride._atomic", "from . import TABLE2\n", "imports the package root"),
     ("railride.comfort.metrics", "from ..track.spectra import x\n", "imports track (layer 4) at module level"),
     # function level: the old ``.plot()`` loops, and imports nested deeper
@@ -191,7 +191,7 @@ def test_no_module_imports_a_higher_layer_or_the_root():
      "    from ..paper.reproduction import Reproduction\n", "imports paper (layer 6) inside a function"),
     ("railride.comfort.record", "async def f():\n    from ..plotting import response_plots\n",
      "imports plotting (layer 2) inside a function"),
-    ("railride.track.spectra", "from ..analysis import batch\n", "imports analysis (layer 5) at module level"),
+    ("railride.track.spectra", "from ..analysis import batched\n", "imports analysis (layer 5) at module level"),
     ("railride.study.spec", "def f():\n    from ..report.study_report import x\n",
      "imports report (layer 8) inside a function"),
 ])
@@ -203,8 +203,8 @@ def test_checker_flags(module, source, expected, tmp_path):
 
 
 @pytest.mark.parametrize("module, source", [
-    ("railride.analysis.batch", "from ..vehicle.model import HalfVehicle\nfrom .._errors import ModelError\n"),
-    ("railride.analysis.batch", "class R:\n    def plot(self):\n        from ..plotting.response_plots import plot_psd\n"),
+    ("railride.analysis.random_response", "from ..vehicle.model import HalfVehicle\nfrom .._errors import ModelError\n"),
+    ("railride.analysis.random_response", "class R:\n    def plot(self):\n        from ..plotting.response_plots import plot_psd\n"),
     ("railride.vehicle.model", "class F:\n    def plot(self):\n        from ..plotting import response_plots\n"),
     ("railride.track.spectra", "from ..vehicle.parameters import VehicleParameters\n"),
     ("railride.plotting.response_plots", "def f():\n    from ..comfort.naming import index_label\n"),

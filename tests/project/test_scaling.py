@@ -230,8 +230,9 @@ def test_dask_workers_run_one_blas_thread(cluster):
 def test_parallel_tasks_are_few_runs_of_the_serial_chunks():
     # 10 chunks of 7 designs; a 2-worker executor gets ceil(10 / 4) = 3 chunks per task, so 4
     # tasks (not 10), and the numbers are exactly the serial ones (the same chunks)
-    from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
-    from railride.analysis.batch import ResponseEvaluator, TrackCase
+    from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients
+    from railride.analysis.batched.evaluator import ResponseEvaluator
+    from railride.analysis.cases import TrackCase
 
     am = AffineHalfVehicle()
     w = np.random.default_rng(3).uniform(0.0, 3.0, size=(70, 2))

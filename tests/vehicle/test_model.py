@@ -248,7 +248,7 @@ def test_bad_formulation():
 
 def test_half_vehicle_implements_the_linear_model_interface():
     # vehicle.linear_model.LinearModel: what every layer above vehicle/ consumes of a model.
-    from railride.analysis.affine import AffineHalfVehicle
+    from railride.analysis.batched.affine import AffineHalfVehicle
     from railride.vehicle.car_body import CarBody
     from railride.vehicle.linear_model import COORDINATE_KINDS, LinearModel
 

@@ -3,7 +3,7 @@
 One engine for every frequency-domain RMS of a coherent four-wheel track
 response (:func:`railride.analysis.random_response.track_response_rms`
 with ``method="frequency"``, one design at a time, and
-:class:`railride.analysis.batch.ResponseEvaluator`'s grid engine, many
+:class:`railride.analysis.batched.evaluator.ResponseEvaluator`'s grid engine, many
 designs on one shared grid)::
 
     var = integral |W|^2 |sum_i H_i e^(-j 2 pi f tau_i)|^2 S_t df

@@ -21,7 +21,7 @@ FORMULATIONS = ("lagrange", "paper")
 #: :data:`railride.vehicle.suspension.WHEEL_INPUTS`
 WHEEL_INPUTS = ("z_w1", "z_w2", "z_w3", "z_w4", "x_w1", "x_w2", "x_w3", "x_w4")
 
-#: :data:`railride.analysis.batch.CASES`
+#: :data:`railride.analysis.cases.CASES`
 CASES = ("sine", "track")
 
 #: :data:`railride.analysis.random_response.RIDE_METHODS`

@@ -640,7 +640,7 @@ def case_from_args(args):
     :class:`~railride.analysis.TrackCase`, or (``--speeds`` given) a list of
     track cases, one per speed.
     """
-    from ..analysis.batch import SineCase, TrackCase
+    from ..analysis.cases import SineCase, TrackCase
 
     if args.case == "sine":
         return SineCase(args.frequency_hz, args.amplitude, args.wheel)

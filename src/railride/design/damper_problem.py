@@ -9,7 +9,7 @@ Every objective and constraint is a *measure*: the worst (largest) RMS of a
 group of outputs, optionally frequency weighted, under the excitation case
 (and, for several track speeds, the worst over the speeds). See
 :data:`MEASURES` for the names and units. :class:`DamperProblem` evaluates
-many designs at once with :class:`~railride.analysis.batch.ResponseEvaluator`;
+many designs at once with :class:`~railride.analysis.batched.evaluator.ResponseEvaluator`;
 the search over them is :mod:`railride.design.optimization`.
 """
 
@@ -26,8 +26,9 @@ from .._results import plain
 from .._validate import describe, real_array, real_number, to_float
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
-from ..analysis.affine import COEFFICIENTS, AffineHalfVehicle, coefficient_weights, stage_coefficients
-from ..analysis.batch import ResponseEvaluator, SineCase, TrackCase
+from ..analysis.batched.affine import COEFFICIENTS, AffineHalfVehicle, coefficient_weights, stage_coefficients
+from ..analysis.batched.evaluator import ResponseEvaluator
+from ..analysis.cases import SineCase, TrackCase
 
 __all__ = [
     "Measure", "MEASURES", "OBJECTIVES", "VARIABLES", "DamperProblem", "Evaluation", "parse_bounds",

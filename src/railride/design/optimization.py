@@ -5,7 +5,7 @@ The problem (measures, bounds, constraints, batched evaluation) is defined in
 :mod:`railride.design.pareto`.
 
 Search: scipy's differential evolution (global, vectorized: a whole
-population is one batched evaluation of :class:`~railride.analysis.batch.ResponseEvaluator`),
+population is one batched evaluation of :class:`~railride.analysis.batched.evaluator.ResponseEvaluator`),
 then SLSQP from its best point (local polish, with the constraints as
 smooth inequalities and a max-objective in epigraph form, gradients by
 batched central differences). The answer is checked against a brute-force

@@ -12,8 +12,9 @@ from .._validate import positive_float, real_array
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import VehicleParameters
 from ..comfort.indices import ride_index
-from ..analysis.affine import AffineHalfVehicle, check_weights, stage_coefficients
-from ..analysis.batch import ResponseEvaluator, SineCase, TrackCase, check_case
+from ..analysis.batched.affine import AffineHalfVehicle, check_weights, stage_coefficients
+from ..analysis.batched.evaluator import ResponseEvaluator
+from ..analysis.cases import SineCase, TrackCase, check_case
 
 __all__ = ['SweepResult', 'sweep']
 

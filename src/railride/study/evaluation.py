@@ -228,7 +228,7 @@ class OptimizationEffect:
     acceleration at the optimum, the vehicle as given (all weights 1) and
     without longitudinal elements (all weights 0), and the centre floor over
     the optimization's grid of stage weights. Computed with the batch
-    engine (:class:`railride.analysis.batch.ResponseEvaluator`, the map by
+    engine (:class:`railride.analysis.batched.evaluator.ResponseEvaluator`, the map by
     :func:`railride.design.sweeps.sweep`).
 
     Attributes
@@ -334,8 +334,9 @@ def _centre_weighting(case) -> str | None:
 
 def _optimization_effect(study, opt, executor=None) -> OptimizationEffect:
     """The centre floor and the body pitch at the optimum, the baselines and over the grid."""
-    from ..analysis.affine import AffineHalfVehicle, coefficient_weights, stage_coefficients
-    from ..analysis.batch import ResponseEvaluator, TrackCase
+    from ..analysis.batched.affine import AffineHalfVehicle, coefficient_weights, stage_coefficients
+    from ..analysis.batched.evaluator import ResponseEvaluator
+    from ..analysis.cases import TrackCase
     from ..comfort.naming import comfort_indices
     from ..design.sweeps import sweep
     from ..vehicle.model import HalfVehicle
@@ -358,7 +359,7 @@ def _optimization_effect(study, opt, executor=None) -> OptimizationEffect:
         theta = stage_coefficients(model.base[:4], [r.get("primary", 1.0) for r in rows],
                                    [r.get("secondary", 1.0) for r in rows])
     else:
-        from ..analysis.affine import COEFFICIENTS
+        from ..analysis.batched.affine import COEFFICIENTS
 
         theta = coefficient_weights(model.base[:4], [[r[c] for c in COEFFICIENTS] for r in rows])
     if constants:
@@ -879,7 +880,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     flex = _flexibility(study, params, models, speeds) if "flexibility" in parts else {}
     opt = effect = None
     if study.optimization is not None and "optimization" in parts:
-        from ..analysis.batch import TrackCase
+        from ..analysis.cases import TrackCase
         from ..design.optimization import optimize_dampers
 
         o = study.optimization

@@ -4,12 +4,12 @@ by residues (no frequency grid).
 
 from __future__ import annotations
 import numpy as np
-from .._errors import ModelError, ParameterError
-from .._validate import complex_array, real_array
-from .._lti import PartialFractions
+from ..._errors import ModelError, ParameterError
+from ..._validate import complex_array, real_array
+from ..._lti import PartialFractions
 
 #: The building blocks (residue_terms, branch_residues, filter_fractions, weighting_fractions,
-#: weighting_gain, conjugate_closed) are the residue engine's (analysis/batch.py), not exported.
+#: weighting_gain, conjugate_closed) are the residue engine's (analysis/batched/residue.py), not exported.
 __all__ = ['residue_variance']
 
 
@@ -29,7 +29,7 @@ def weighting_gain(name, frequency_hz) -> np.ndarray:
     numpy.ndarray
         Gains, shape of ``frequency_hz``. [-]
     """
-    from ..comfort.filters import weighting_response
+    from ...comfort.filters import weighting_response
 
     return np.abs(np.asarray(weighting_response(name, frequency_hz), dtype=complex))
 
@@ -49,7 +49,7 @@ def weighting_fractions(name) -> PartialFractions:
     PartialFractions
         Raises ModelError for repeated poles.
     """
-    from ..comfort.filters import analog_sections
+    from ...comfort.filters import analog_sections
 
     return PartialFractions.from_sections([(sec.b, sec.a) for sec in analog_sections(name)],
                                            f"weighting {name!r}")

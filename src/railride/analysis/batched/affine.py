@@ -4,11 +4,11 @@
 
 from __future__ import annotations
 import numpy as np
-from .._errors import ModelError, ParameterError
-from .._validate import real_array
-from ..vehicle.linear_model import LinearModel
-from ..vehicle.model import HalfVehicle
-from ..vehicle.parameters import VehicleParameters, check_weight
+from ..._errors import ModelError, ParameterError
+from ..._validate import real_array
+from ...vehicle.linear_model import LinearModel
+from ...vehicle.model import HalfVehicle
+from ...vehicle.parameters import VehicleParameters, check_weight
 
 __all__ = ['COEFFICIENTS', 'OUTPUT_PARTS', 'AffineHalfVehicle', 'stage_coefficients', 'coefficient_weights', 'check_weights']
 
@@ -39,7 +39,7 @@ class AffineHalfVehicle:
         :class:`~railride.vehicle.model.HalfVehicle`. Here a second vehicle
         model plugs into the batched sweeps and the optimizer; the engines
         need its mass matrix diagonal and regular (refused otherwise), unless
-        the vehicle has networks (:mod:`railride.analysis._network_batch`).
+        the vehicle has networks (:mod:`railride.analysis.batched._networks`).
     constants : sequence of str
         Named network constants (``inerter(b_2z = 2000.0)``) that the
         designs vary too, after the four coefficients: a design is then
@@ -81,7 +81,7 @@ class AffineHalfVehicle:
         self.coefficients = COEFFICIENTS + _check_constants(params, constants)
         self.has_networks = params.networks is not None
         if self.has_networks:
-            from ._network_batch import network_parts
+            from ._networks import network_parts
 
             network_parts(self)
             return

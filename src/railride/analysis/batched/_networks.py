@@ -17,7 +17,7 @@ not regular (a zero damper leaves a massless node undamped, a zero inertance
 leaves a node without mass) is flagged and the engines solve it directly
 (``K + s C + s^2 M``, regular there).
 
-The engines (:mod:`railride.analysis.batch`) use it as follows: the sine
+The engines (:mod:`railride.analysis.batched.evaluator`) use it as follows: the sine
 engine solves ``K + s C + s^2 M`` with the designs' ``M``; the grid engine
 takes the modal form of the batched realization; the residue engine
 (:class:`NetworkResidueEvaluator`) takes its poles and residues in one
@@ -29,11 +29,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._errors import ModelError, ParameterError
-from .._lti import system_scale
-from ..vehicle.linear_model import LinearModel
-from .._lti import inverse_each
-from ._batch_linalg import solve_each
+from ..._errors import ModelError, ParameterError
+from ..._lti import system_scale
+from ...vehicle.linear_model import LinearModel
+from ..._lti import inverse_each
+from ._linalg import solve_each
 
 __all__ = ["network_parts", "network_realization", "realize", "network_blocks", "block_parts", "block_modes", "Partition"]
 
@@ -76,7 +76,7 @@ class Partition:
 
 
 def network_parts(affine) -> None:
-    """Fill an :class:`~railride.analysis.affine.AffineHalfVehicle` of a vehicle with networks.
+    """Fill an :class:`~railride.analysis.batched.affine.AffineHalfVehicle` of a vehicle with networks.
 
     The affine parts ``x = x0 + sum_i theta_i dx_i`` of ``M, K, C, K_u, C_u``
     and the output rows, differenced at the base design and at each
@@ -254,7 +254,7 @@ def realize(part, M, K, C, K_u, C_u, C_q, C_v, C_a, D_u, D_v):
 def network_blocks(affine):
     """The symmetry blocks of a network vehicle and their affine parts and partitions.
 
-    The orthogonal ``Q`` of :func:`railride.analysis.affine._commutant_blocks`
+    The orthogonal ``Q`` of :func:`railride.analysis.batched.affine._commutant_blocks`
     on the affine parts of ``M``, ``K`` and ``C`` (no mass normalisation: M
     may be singular), so ``Q' M Q``, ``Q' K Q`` and ``Q' C Q`` are block
     diagonal for every design; each block's columns are re-based on its
@@ -321,7 +321,7 @@ def block_parts(evaluator):
 
     Inputs on the track columns, outputs the evaluator's; the order of the
     first seven is that of the residue engine's blocks
-    (:meth:`railride.analysis.batch.ResidueEvaluator._block_parts`).
+    (:meth:`railride.analysis.batched.residue.ResidueEvaluator._block_parts`).
     """
     m = evaluator.model
     blocks, Q = network_blocks(m)
@@ -363,7 +363,7 @@ def block_modes(evaluator, theta, b):
     -------
     tuple
         ``(index, lambda, R, |V|_F^2, |V^-1|_F^2, D, E, scale)`` as
-        :meth:`railride.analysis.batch.ResidueEvaluator._block_modes`.
+        :meth:`railride.analysis.batched.residue.ResidueEvaluator._block_modes`.
     """
     theta = np.asarray(theta, dtype=float)
     parts = evaluator._block_parts()[b]

@@ -1,4 +1,4 @@
-"""Batched linear algebra of the damper-design evaluator (:mod:`railride.analysis.batch`).
+"""Batched linear algebra of the damper-design evaluator (:mod:`railride.analysis.batched.evaluator`).
 
 Every function works on a stack of G designs at once (leading axis) and
 never stops the batch at one bad design: a singular matrix gives NaN or
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._lti import inverse_each
+from ..._lti import inverse_each
 
 __all__ = ["exceeds", "modal_inputs", "solve_each", "symmetric_pair"]
 

@@ -4,15 +4,16 @@ References: the single-design functions, design by design (the model built
 from the design's parameters, `ride_metric` with its covariance method
 (exact, Lyapunov) or its frequency method, and the model's direct
 frequency response); they share no code with the batched realization of
-railride.analysis._network_batch but the model's matrices.
+railride.analysis.batched._networks but the model's matrices.
 """
 
 import numpy as np
 import pytest
 
 from railride._errors import ParameterError
-from railride.analysis.affine import AffineHalfVehicle
-from railride.analysis.batch import ResponseEvaluator, SineCase, TrackCase
+from railride.analysis.batched.affine import AffineHalfVehicle
+from railride.analysis.batched.evaluator import ResponseEvaluator
+from railride.analysis.cases import SineCase, TrackCase
 from railride.analysis.random_response import ride_metric
 from railride.vehicle.model import HalfVehicle
 from railride.vehicle.networks import Networks
