@@ -43,9 +43,22 @@ Entries
     documented there), used by the random-response and the batched grid
     engines. [-]
 
-The rigid-body null-space tests (``vehicle/modes.py``, the residue engine's
-block deflation, the affine model's block split) still keep their own
-tolerances; they are not in this table yet.
+``null_rtol`` : float
+    The null-space test (:func:`railride._lti.null_space`): a singular value
+    of a dimensionless matrix, scaled to entries of order one, at most
+    ``null_rtol * max(sigma_max, 1)`` is zero. Used for the rigid-body
+    directions of the modal analysis (the equilibrated mass-normalised
+    stiffness, and of its null vectors those the damping annihilates too), of
+    the residue engine's block deflation (``K~ n = C~ n = 0``) and for the
+    commutant of the affine model's block split (its exact symmetries).
+    Those null spaces are structural, zero to roundoff (singular values of
+    1e-17 to 1e-15), while the weakest coupling a design keeps is far above
+    1e-10 (a longitudinal weight of 0.03, the first step of a 0:3:101 sweep,
+    leaves about 1e-3); a value between decides the same way. A grounding
+    softer than 1e-10 of the equilibrated stiffness (a spring rate below 1e-5
+    of its neighbours') is a rigid-body direction. It replaces three
+    tolerances (256 eps times the size, 1e-10 and 1e-9) that decided alike
+    on every model of the test suite. [-]
 """
 
 __all__ = ["DEFAULTS", "default_frequency_grid"]
@@ -56,6 +69,7 @@ DEFAULTS = {
     "krylov_rtol": 1e-9,
     "modal_cond": 1e8,
     "ripple_tol": 1e-6,
+    "null_rtol": 1e-10,
 }
 
 

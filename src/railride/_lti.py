@@ -74,6 +74,11 @@ MARGINAL_RTOL = DEFAULTS["marginal_rtol"]
 #: number the modal form is not used (``DEFAULTS["modal_cond"]``). [-]
 MODAL_COND = DEFAULTS["modal_cond"]
 
+#: The one tolerance of the null-space test :func:`null_space` (rigid-body
+#: directions, the model's symmetry blocks; ``DEFAULTS["null_rtol"]``, see
+#: :mod:`railride._defaults`). [-]
+NULL_RTOL = DEFAULTS["null_rtol"]
+
 
 # ------------------------------------------------------------ realizations
 def second_order_realization(m_inv, K, C, K_u, C_u, C_q, C_v, C_a, D_u, D_v):
@@ -635,6 +640,54 @@ def marginal_modes(lam):
     rho = np.maximum(1.0, np.abs(lam).max(axis=-1, keepdims=True))
     tol = MARGINAL_RTOL * rho
     return lam.real >= -tol, lam.real > tol
+
+
+def null_space(S, rtol: float = NULL_RTOL):
+    """The one null-space test: the right null space of a dimensionless matrix (or a stack).
+
+    A singular value of ``S`` at most ``rtol * max(sigma_max, 1)`` counts as
+    zero, ``sigma_max`` the largest singular value of the same matrix and
+    ``rtol`` the one tolerance :data:`NULL_RTOL` (why its value:
+    :mod:`railride._defaults`). ``S`` must be dimensionless and scaled so that
+    its live entries are of order one, so that the test does not depend on
+    units; each caller states its scaling: the modal analysis equilibrates
+    the mass-normalised stiffness (``vehicle/modes.py``), the residue engine
+    scales ``K~`` and ``C~`` to unit largest entry and stacks them
+    (rigid-body directions: ``K n = C n = 0``), the affine model's block
+    split normalises every matrix of the commutant equations.
+
+    Parameters
+    ----------
+    S : array_like
+        Real or complex matrix, shape (..., m, n). [-]
+    rtol : float
+        Relative tolerance (default :data:`NULL_RTOL`). [-]
+
+    Returns
+    -------
+    count : numpy.ndarray of int
+        Dimension of the null space, shape (...).
+    Vh : numpy.ndarray
+        Right singular vectors (rows), shape (..., n, n), as from
+        ``numpy.linalg.svd``: the last ``count`` rows span the null space,
+        the others its orthogonal complement.
+
+    Examples
+    --------
+    >>> k = 1e6                                  # a free-free two-mass chain (N/m per kg)
+    >>> count, Vh = null_space(np.array([[k, -k], [-k, k]]) / k)
+    >>> int(count), np.round(np.abs(Vh[-1]) * np.sqrt(2), 12).tolist()
+    (1, [1.0, 1.0])
+    >>> int(null_space(np.array([[2.0, -1.0], [-1.0, 1.0]]))[0])       # grounded: none
+    0
+    """
+    S = np.asarray(S)
+    n = S.shape[-1]
+    if S.shape[-2] == 0 or n == 0:
+        return np.full(S.shape[:-2], n, dtype=int), np.broadcast_to(np.eye(n), S.shape[:-2] + (n, n)).copy()
+    _, sv, Vh = np.linalg.svd(S)
+    thr = rtol * np.maximum(sv[..., :1], 1.0)
+    return n - (sv > thr).sum(axis=-1), Vh
 
 
 def marginal_eigenvalues(A, rtol: float = KRYLOV_RTOL) -> np.ndarray:

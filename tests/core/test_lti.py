@@ -181,6 +181,41 @@ def test_marginal_modes_one_classifier_one_tolerance():
     assert _lti.MARGINAL_RTOL == DEFAULTS["marginal_rtol"]
 
 
+def test_null_space_one_test_one_tolerance():
+    """The one rigid-body null-space test, on hand-derived chains, and its one tolerance.
+
+    Free-free chain of two unit masses and a spring k: K = k [[1, -1], [-1, 1]]
+    has the rigid translation (1, 1)/sqrt(2) as its only null vector; grounding
+    the first mass by k_g (K_11 = k + k_g) leaves none. The modal analysis's
+    equilibration makes the answer independent of units (K times 1e6). The
+    tolerance: a singular value at most NULL_RTOL times the largest is zero
+    (diag(1, NULL_RTOL / 2): one null direction; diag(1, 2 NULL_RTOL): none).
+    """
+    from railride._defaults import DEFAULTS
+    from railride.vehicle.modes import _null_space
+
+    assert _lti.NULL_RTOL == DEFAULTS["null_rtol"] == 1e-10
+    free = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    grounded = np.array([[2.0, -1.0], [-1.0, 1.0]])             # k_g = k
+    count, Vh = _lti.null_space(free)
+    assert int(count) == 1
+    np.testing.assert_allclose(np.abs(Vh[-1]), [2 ** -0.5, 2 ** -0.5], rtol=1e-15)   # rounding of the SVD
+    assert int(_lti.null_space(grounded)[0]) == 0
+    for scale in (1.0, 1e6):                                     # N/m per kg: equilibrated, the same
+        N = _null_space(scale * free)
+        assert N.shape == (2, 1) and abs(abs(N[0, 0]) - 2 ** -0.5) <= 1e-15 and abs(N[0, 0] - N[1, 0]) <= 1e-15
+        assert _null_space(scale * grounded).shape == (2, 0)
+    # rigid-body directions of K and C together (the residue engine's stacked [K; C]):
+    # K = C = free share (1, 1); a damper to the ground on mass 1 leaves none
+    assert int(_lti.null_space(np.vstack([free, free]))[0]) == 1
+    assert int(_lti.null_space(np.vstack([free, [[1.0, 0.0], [0.0, 0.0]]]))[0]) == 0
+    # a stack of designs, each decided on its own scale
+    assert _lti.null_space(np.stack([free, grounded, np.zeros((2, 2))]))[0].tolist() == [1, 0, 2]
+    # the tolerance itself
+    assert int(_lti.null_space(np.diag([1.0, _lti.NULL_RTOL / 2]))[0]) == 1
+    assert int(_lti.null_space(np.diag([1.0, 2 * _lti.NULL_RTOL]))[0]) == 0
+
+
 def test_marginal_eigenvalues_and_split():
     A = np.array([[0.0, 1.0], [0.0, -2.0]])          # eigenvalues 0 and -2
     assert _lti.marginal_eigenvalues(A).tolist() == [0.0]

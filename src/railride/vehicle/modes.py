@@ -11,8 +11,9 @@ the scale of the parameters:
 * **rigid-body**: a null vector of K (frequency 0). The null space is found
   from the singular values of the *equilibrated* stiffness ``S^-1 K S^-1``
   (``S`` the square roots of the row scales), whose entries are at most 1
-  whatever the parameters span, against a threshold of a few hundred
-  machine epsilons. A null vector that C also annihilates is a free inertia
+  whatever the parameters span, by the one null-space test
+  :func:`railride._lti.null_space` (tolerance ``DEFAULTS["null_rtol"]``,
+  1e-10). A null vector that C also annihilates is a free inertia
   (a double zero eigenvalue); it is deflated exactly before the eigenvalue
   problem is solved. One that C does not annihilate gives one zero
   eigenvalue and one real root ``-c/m``.
@@ -43,6 +44,7 @@ import numpy as np
 import scipy.linalg
 
 from .._errors import ArgumentTypeError, ModelError
+from .._lti import null_space
 from .._results import plain
 from .._validate import describe
 from .suspension import DOFS
@@ -195,12 +197,12 @@ def _dominant(sh: dict) -> tuple[str, tuple]:
     return tied[0], tied
 
 
-def _null_space(S: np.ndarray, rtol: float = 256 * _EPS) -> np.ndarray:
-    """Right null space of S (columns), scale-aware: equilibrate, then SVD.
+def _null_space(S: np.ndarray) -> np.ndarray:
+    """Right null space of S (columns), scale-aware: equilibrate, then :func:`railride._lti.null_space`.
 
     Rows and columns are divided by ``sqrt(max(row max, column max))``; a
-    zero row and column is a null direction outright. Singular values of the
-    equilibrated matrix below ``rtol`` times its size are zero.
+    zero row and column is a null direction outright. The equilibrated
+    matrix (entries at most 1) goes to the one null-space test.
     """
     n = S.shape[1]
     if S.size == 0:
@@ -215,9 +217,8 @@ def _null_space(S: np.ndarray, rtol: float = 256 * _EPS) -> np.ndarray:
         basis = [np.eye(n)[:, i] for i in np.flatnonzero(dead)]
         if live.any():
             sub = Se[np.ix_(live, live)]
-            _, sv, vt = np.linalg.svd(sub)
-            tol = rtol * max(sub.shape) * max(sv.max(initial=0.0), 1.0)
-            for v in vt[sv <= tol]:
+            count, vt = null_space(sub)
+            for v in vt[vt.shape[0] - count:]:
                 full = np.zeros(n)
                 full[live] = v * s_inv[live]
                 basis.append(full)
@@ -230,11 +231,12 @@ def _null_space(S: np.ndarray, rtol: float = 256 * _EPS) -> np.ndarray:
     return q[:, :B.shape[1]]
 
 
-def _restricted_null_space(S: np.ndarray, N: np.ndarray, rtol: float = 256 * _EPS) -> np.ndarray:
+def _restricted_null_space(S: np.ndarray, N: np.ndarray) -> np.ndarray:
     """Coefficients ``a`` (columns) with ``S N a = 0``, N with orthonormal columns.
 
     Each row of ``S N`` is divided by the largest entry of the same row of S,
-    the scale of its rounding error, so the test is independent of units.
+    the scale of its rounding error, so the test (:func:`railride._lti.null_space`)
+    is independent of units.
     """
     P = S @ N
     row = np.abs(S).max(axis=1)
@@ -242,11 +244,8 @@ def _restricted_null_space(S: np.ndarray, N: np.ndarray, rtol: float = 256 * _EP
     if not live.any():
         return np.eye(N.shape[1])
     Pe = P[live] / row[live, None]
-    _, sv, vt = np.linalg.svd(Pe)
-    k = N.shape[1]
-    sv = np.concatenate([sv, np.zeros(k - sv.size)]) if sv.size < k else sv
-    tol = rtol * max(Pe.shape)
-    return vt[sv[:k] <= tol].T
+    count, vt = null_space(Pe)
+    return vt[vt.shape[0] - count:].T
 
 
 #: Eigenvalues within this relative distance are candidates for one repeated root. [-]

@@ -5,6 +5,7 @@
 from __future__ import annotations
 import numpy as np
 from ..._errors import ModelError, ParameterError
+from ..._lti import null_space
 from ..._validate import real_array
 from ...vehicle.linear_model import LinearModel
 from ...vehicle.model import HalfVehicle
@@ -346,7 +347,12 @@ _BLOCK_TOL = 1e-12
 
 
 def _commutant_blocks(M, *parts):
-    """:meth:`AffineHalfVehicle.modal_blocks` from the affine parts (x0, dx) of K and C."""
+    """:meth:`AffineHalfVehicle.modal_blocks` from the affine parts (x0, dx) of K and C.
+
+    The commutant (the matrices ``Z`` with ``X Z = Z X`` for every mass-normalised
+    part ``X``, each scaled to unit largest entry) is the null space of the
+    stacked Kronecker equations by the one test :func:`railride._lti.null_space`.
+    """
     n = M.shape[0]
     h = 1.0 / np.sqrt(np.diag(M))
     mats = []
@@ -362,8 +368,8 @@ def _commutant_blocks(M, *parts):
     eye = np.eye(n)
     # X Z = Z X for every X: (I kron X - X' kron I) vec(Z) = 0 (vec by columns)
     L = np.vstack([np.kron(eye, x) - np.kron(x.T, eye) for x in mats])
-    _, sv, vh = np.linalg.svd(L)
-    null = vh[np.flatnonzero(sv <= 1e-9 * sv[0])] if sv.size == n * n else vh[:0]
+    count, vh = null_space(L)                  # every matrix scaled to unit largest entry
+    null = vh[n * n - count:]
     if null.shape[0] <= 1:
         return single
     rng = np.random.default_rng(12345)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 import math
 import numpy as np
-from ..._lti import marginal_modes, second_order_realization, system_scale
+from ..._lti import NULL_RTOL, marginal_modes, null_space, second_order_realization, system_scale
 from ._linalg import exceeds as _exceeds, modal_inputs as _modal_inputs
 from .grid import GridEvaluator
 from .partial_fractions import branch_residues, residue_terms
@@ -11,9 +11,10 @@ from .partial_fractions import branch_residues, residue_terms
 __all__ = ['ResidueEvaluator']
 
 
-#: Residue engine: singular values of the mass-normalised ``[K; C]`` (each
-#: scaled to unit largest entry) below this mark rigid-body directions.
-_RIGID_TOL = 1e-10
+#: Residue engine: the rigid-body directions are the null space of the
+#: mass-normalised ``[K~; C~]`` (each scaled to unit largest entry) by the one
+#: test :func:`railride._lti.null_space`, tolerance :data:`railride._lti.NULL_RTOL`.
+_RIGID_TOL = NULL_RTOL
 
 
 #: Residue engine: a pole the classifier :func:`railride._lti.marginal_modes`
@@ -71,7 +72,8 @@ class ResidueEvaluator(GridEvaluator):
         and the response is the sum of the blocks' (the symmetric vehicle:
         three blocks of 5, 2 and 2 degrees of freedom instead of one of 9).
         In each block the common right null space of ``K~`` and ``C~``
-        (singular values of ``[K~; C~]`` below :data:`_RIGID_TOL`) holds the
+        (:func:`railride._lti.null_space` of ``[K~; C~]``, each scaled to unit
+        largest entry) holds the
         rigid-body motions of zero longitudinal weights. Where it is also a
         left null space and the wheel forces do not act on it (both hold for
         the Lagrange assembly: every element with a coefficient > 0 sees no
@@ -242,24 +244,25 @@ class ResidueEvaluator(GridEvaluator):
         n_dof = Kt.shape[1]
         g = Kt.shape[0]
         # Cheap exclusion first: sigma_min([K; C]) >= sigma_min(K + C) / sqrt(2) (triangle
-        # inequality), and for a symmetric K + C that is at least its smallest eigenvalue:
-        # a Cholesky factor of K + C - 4 sqrt(2) _RIGID_TOL I (roundoff ~1e-15 against the
-        # margin) clears a design (sigma_min >= 2 _RIGID_TOL: no rigid direction). Designs it
-        # does not clear (zero weights, or an unsymmetric K, C) get the SVD that counts the
-        # rigid directions, so the classification is the SVD's.
+        # inequality), and for a symmetric K + C that is at least its smallest eigenvalue;
+        # the null-space test's threshold is _RIGID_TOL sigma_max([K; C]) <= _RIGID_TOL 2 n
+        # (entries at most 1). A Cholesky factor of K + C - 8 sqrt(2) n _RIGID_TOL I
+        # (roundoff ~1e-15 against the margin) clears a design (sigma_min >= 4 n _RIGID_TOL:
+        # no rigid direction). Designs it does not clear (zero weights, or an unsymmetric K,
+        # C) get the null-space test, so the classification is the test's.
         S = Kn + Cn
         sym = np.abs(S - np.swapaxes(S, 1, 2)).max(axis=(1, 2)) <= 1e-14 * np.abs(S).max(axis=(1, 2))
         cleared = np.zeros(g, dtype=bool)
+        shift = 8 * math.sqrt(2) * n_dof * _RIGID_TOL
         if sym.all():
-            cleared = _exceeds(S, 4 * math.sqrt(2) * _RIGID_TOL)
+            cleared = _exceeds(S, shift)
         elif sym.any():
-            cleared[sym] = _exceeds(S[sym], 4 * math.sqrt(2) * _RIGID_TOL)
+            cleared[sym] = _exceeds(S[sym], shift)
         rigid = np.zeros(g, dtype=int)
         check = np.flatnonzero(~cleared)
         Vh = np.empty((g, n_dof, n_dof))
         if check.size:
-            sv, Vh[check] = np.linalg.svd(np.concatenate([Kn[check], Cn[check]], axis=1))[1:]
-            rigid[check] = (sv < _RIGID_TOL).sum(axis=1)
+            rigid[check], Vh[check] = null_space(np.concatenate([Kn[check], Cn[check]], axis=1), _RIGID_TOL)
         for i in np.flatnonzero(rigid):                     # is the deflation exact for this design?
             Un = Vh[i, n_dof - rigid[i]:]                     # (r, n), orthonormal rows
             ok = (np.abs(Un @ Kt[i]).max() <= 1e3 * _RIGID_TOL * nk[i]
