@@ -16,7 +16,7 @@ _EXPORTS = {
     "cases": ['CASES', 'SineCase', 'TrackCase', 'check_case'],
     "frequency_response": ['h2_norm', 'transmissibility', 'Transmissibility', 'sine_response', 'SineResponse'],
     "peaks": ['Peak', 'resonance_peaks'],
-    "random_response": ['RIDE_METHODS', 'TrackResponse', 'coherent_input', 'coherent_sum', 'integration_grid', 'integrate_psd', 'wheel_response', 'coherent_response', 'track_response_rms', 'ride_metric', 'RideMetric', 'output_psd', 'OutputPSD', 'speed_sweep', 'SpeedSweep'],
+    "random_response": ['RIDE_METHODS', 'TrackResponse', 'coherent_input', 'coherent_sum', 'integration_grid', 'shared_track_grid', 'integrate_psd', 'wheel_response', 'coherent_response', 'track_response_rms', 'ride_metric', 'RideMetric', 'output_psd', 'OutputPSD', 'speed_sweep', 'SpeedSweep'],
     "time_simulation": ['SimulationResult', 'simulate', 'simulate_system', 'sine_input', 'ACCELERATION_OUTPUTS', 'time_vector', 'check_sampling', 'MAX_SAMPLES', 'MIN_SAMPLES_PER_PERIOD', 'track_input', 'TRACK_RAMP_S'],
 }
 

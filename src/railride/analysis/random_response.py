@@ -55,7 +55,7 @@ from ._plant import _Plant, _Responses, _TWO_PI, _check_modes, _resolve_weightin
 from .._lti import minimal_realization, series
 from .._validate import complex_array, real_array
 
-__all__ = ['RIDE_METHODS', 'TrackResponse', 'coherent_input', 'coherent_sum', 'integration_grid', 'integrate_psd', 'wheel_response', 'coherent_response', 'track_response_rms', 'ride_metric', 'RideMetric', 'output_psd', 'OutputPSD', 'speed_sweep', 'SpeedSweep']
+__all__ = ['RIDE_METHODS', 'TrackResponse', 'coherent_input', 'coherent_sum', 'integration_grid', 'shared_track_grid', 'integrate_psd', 'wheel_response', 'coherent_response', 'track_response_rms', 'ride_metric', 'RideMetric', 'output_psd', 'OutputPSD', 'speed_sweep', 'SpeedSweep']
 
 
 RIDE_METHODS = ("frequency", "covariance", "pade")
@@ -230,6 +230,50 @@ def _resolved_psd(plant, spec, speed_kmh, wt, points_per_decade=100, points_per_
                                 linear_max_hz=linear_max_hz)
 
     return ripple_band(grid, integrand, ripple_tol)
+
+
+
+def shared_track_grid(system, signals, spectrum, speed_kmh, params=None):
+    """One integration grid for several signals of one system, and its ripple band.
+
+    The grid :func:`track_response_rms` (``method="frequency"``) uses for the
+    first signal's output, with the poles of the system and of every
+    weighting, and the ripple resolved up to the largest ripple band
+    (:func:`railride.analysis._spectral.ripple_band`) of the signals. For one
+    signal it is the grid of :func:`track_response_rms`. The batched grid
+    engine (:class:`railride.analysis.batched.grid.GridEvaluator`) evaluates
+    every design on the grid of its base design.
+
+    Parameters
+    ----------
+    system : LinearModel or control.StateSpace
+        The system (as in :func:`track_response_rms`).
+    signals : sequence of (str, str or None)
+        (output, weighting name or None) pairs, at least one.
+    spectrum : TrackSpectrum
+        The resolved track spectrum (:func:`railride.track.load_track`).
+    speed_kmh : float
+        Speed, > 0. [km/h]
+    params : VehicleParameters, optional
+        Geometry for the wheel delays of the grid (default the system's).
+
+    Returns
+    -------
+    frequency_hz : numpy.ndarray
+        The grid. [Hz]
+    linear_max_hz : float
+        End of its ripple band (the coherent PSD is integrated up to it, the
+        envelope above). [Hz]
+    """
+    wts = {w: _resolve_weighting(w) for w in {w for _, w in signals}}
+    plants = {o: _Plant(system, o) for o, _ in signals}
+    poles = np.concatenate([_grid_poles(plants[signals[0][0]], None)]
+                           + [wt.poles for wt in wts.values() if wt is not None])
+    lin_hi = max(_resolved_psd(plants[o], spectrum, speed_kmh, wts[w], poles=poles)[3]
+                 for o, w in signals)
+    params = plants[signals[0][0]].params if params is None else params
+    f = integration_grid(spectrum, speed_kmh, params, poles, linear_max_hz=lin_hi)
+    return f, lin_hi
 
 
 

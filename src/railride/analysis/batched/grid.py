@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import numpy as np
 from ..._lti import modal_form, second_order_realization, second_order_response
-from .._spectral import check_grid, integration_grid, psd_variance
+from .._spectral import check_grid, psd_variance
 from ._linalg import solve_each as _solve_each
 from .evaluator import ResponseEvaluator
 from .partial_fractions import weighting_gain
@@ -79,24 +79,15 @@ class GridEvaluator(ResponseEvaluator):
     def _track_grid(self, spectrum, speed_kmh):
         """One grid for every design, and its ripple band ``lin_hi`` [Hz].
 
-        The grid of :func:`railride.analysis.random_response.track_response_rms`
-        for the base design (:func:`railride.analysis._spectral.ripple_band`,
-        tolerance :data:`~railride.analysis._spectral.RIPPLE_TOL`), with the
-        poles of the base design and of every weighting, and the ripple
-        resolved up to the largest ``lin_hi`` of the signals. For one signal
-        the base design's RMS is the one ``track_response_rms`` gives."""
-        from .._plant import _Plant, _resolve_weighting
-        from ..random_response import _grid_poles, _resolved_psd
+        :func:`railride.analysis.random_response.shared_track_grid` of the
+        base design: the grid of ``track_response_rms`` with the poles of the
+        base design and of every weighting, the ripple resolved up to the
+        largest ``lin_hi`` of the signals. For one signal the base design's
+        RMS is the one ``track_response_rms`` gives."""
+        from ..random_response import shared_track_grid
 
-        ref = self.model.model(self.model.base)
-        wts = {w: _resolve_weighting(w) for w in {w for _, w in self.signals}}
-        plants = {o: _Plant(ref, o) for o, _ in self.signals}
-        poles = np.concatenate([_grid_poles(plants[self.signals[0][0]], None)]
-                               + [wt.poles for wt in wts.values() if wt is not None])
-        lin_hi = max(_resolved_psd(plants[o], spectrum, speed_kmh, wts[w], poles=poles)[3]
-                     for o, w in self.signals)
-        f = integration_grid(spectrum, speed_kmh, self.model.params, poles, linear_max_hz=lin_hi)
-        return f, lin_hi
+        return shared_track_grid(self.model.model(self.model.base), self.signals, spectrum, speed_kmh,
+                                 self.model.params)
 
     def _vertical_matrices(self, theta):
         """K, C, K_u, C_u and the output rows of the designs, vertical wheel inputs only."""

@@ -5,6 +5,7 @@ import math
 import numpy as np
 from ..._lti import NULL_RTOL, marginal_modes, null_space, second_order_realization, system_scale
 from ._linalg import exceeds as _exceeds, modal_inputs as _modal_inputs
+from .evaluator import ResponseEvaluator
 from .grid import GridEvaluator
 from .partial_fractions import branch_residues, residue_terms
 
@@ -34,26 +35,44 @@ _UNSEEN_TOL = 1e-12
 _RESIDUE_CHUNK = 1024
 
 
-class ResidueEvaluator(GridEvaluator):
+class ResidueEvaluator(ResponseEvaluator):
     """The residue engine of the track case: exact variances without a grid.
 
-    See the module docstring (``method="residue"``); a design whose residues
-    are not accurate falls back to the grid engine it extends
-    (:meth:`GridEvaluator._track_chunk`). Built by :class:`ResponseEvaluator`
-    for a :class:`TrackCase` with a rational spectrum (``method="residue"``,
-    or ``"auto"``).
+    See :mod:`railride.analysis.batched` (``method="residue"``); a design
+    whose residues are not accurate falls back to the grid engine,
+    :meth:`grid_engine` (a :class:`~railride.analysis.batched.grid.GridEvaluator`
+    of the same signals, case, model and ``cond_limit``, built on first
+    use). Built by :class:`~railride.analysis.batched.evaluator.ResponseEvaluator`
+    for a :class:`~railride.analysis.cases.TrackCase` with a rational
+    spectrum (``method="residue"``, or ``"auto"``).
     """
 
     def _setup(self, frequency_hz):
         from ...track.spectra import speed_ms
 
         case = self.case
-        self._spectrum = case.spectrum
         self.delays = np.asarray(self.model.wheel_offsets() / speed_ms(case.speed_kmh), dtype=float)
-        self._grid_override = None
-        self._grid_ready = False
+        self._grid = None
         self._filter, self._fractions, self._conjugate = self._residue_setup
         self.method = "residue"
+
+    def grid_engine(self) -> GridEvaluator:
+        """The grid engine the designs fall back to, built on first use.
+
+        Returns
+        -------
+        GridEvaluator
+            The ``"frequency"`` engine of the same signals, case, model and
+            ``cond_limit`` (its grid: that of the base design).
+        """
+        if self._grid is None:
+            self._grid = GridEvaluator(self.signals, self.case, self.model, cond_limit=self.cond_limit)
+        return self._grid
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """The grid of the fallback engine (:meth:`grid_engine`). [Hz]"""
+        return self.grid_engine().frequency_hz
 
     def default_chunk(self) -> int:
         """Designs per chunk of :meth:`rms` when none is given."""
@@ -368,8 +387,7 @@ class ResidueEvaluator(GridEvaluator):
             redo[k] = ~good & ~unbounded
         designs = np.flatnonzero(redo.any(axis=0))
         if designs.size:
-            self._setup_grid()
-            grid = self._track_chunk(theta[designs])
+            grid = self.grid_engine()._rms_chunk(theta[designs])
             sub = redo[:, designs]
             out[:, designs] = np.where(sub, grid, out[:, designs])
         return out
