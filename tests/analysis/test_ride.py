@@ -290,7 +290,7 @@ def test_ride_metric_and_sweep(model):
 
 
 def test_output_psd_integrates_to_rms_and_transmissibility(model):
-    f = integration_grid("erri-low", 120.0, model.params, points_per_period=64, f_max_hz=200.0)
+    f = integration_grid(track_spectrum("erri-low"), 120.0, model.params, points_per_period=64, f_max_hz=200.0)
     p = output_psd(model, "theta_c_ddot", "erri-low", 120.0, frequency_hz=f)
     from railride.analysis.random_response import integrate_psd
 
@@ -314,3 +314,18 @@ def test_bad_inputs(model):
         track_response_rms(model, "z_c", "erri-mid", 10.0)
     with pytest.raises(TrackError, match="speed_kmh"):
         transmissibility(model, "z_c", "track")
+
+
+def test_inner_functions_take_a_resolved_spectrum():
+    # The track is resolved once, at the entry: the integration grid refuses a name or a path
+    # (ArgumentTypeError, a TypeError, naming the argument), and takes the spectrum object.
+    from railride._errors import ArgumentTypeError
+    from railride.analysis._spectral import resolved_spectrum
+
+    with pytest.raises(ArgumentTypeError, match=r"track: expected a resolved TrackSpectrum.*'erri-low'"):
+        integration_grid("erri-low", 120.0)
+    with pytest.raises(TypeError, match="track"):
+        resolved_spectrum("tables/my-track.csv")
+    s = track_spectrum("erri-low")
+    assert resolved_spectrum(s) is s
+    assert integration_grid(s, 120.0).size > 0

@@ -31,9 +31,9 @@ import math
 import numpy as np
 
 from .._defaults import DEFAULTS
-from .._errors import ParameterError, TrackError
+from .._errors import ArgumentTypeError, ParameterError, TrackError
 from .._validate import integer, real_array
-from ..track.spectra import load_track, speed_ms, wheel_delays
+from ..track.spectra import TrackSpectrum, speed_ms, wheel_delays
 from ..vehicle.parameters import VehicleParameters
 
 #: Largest grid density accepted (points per decade or per ripple period): far
@@ -43,7 +43,7 @@ _MAX_POINTS = 100_000
 _MAX_GRID = 2_000_000
 
 __all__ = ["RIPPLE_TOL", "integration_grid", "integrate_psd", "ripple_band", "power_law_tail",
-           "psd_variance", "check_grid"]
+           "psd_variance", "check_grid", "resolved_spectrum"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -55,6 +55,38 @@ _TWO_PI = 2.0 * math.pi
 #: few thousand linear points at most (the stricter of the two tolerances the
 #: two engines used before: 1e-4 per design, 1e-6 for a shared grid). [-]
 RIPPLE_TOL = DEFAULTS["ripple_tol"]     # 1e-6, the table of railride._defaults
+
+
+def resolved_spectrum(track, name: str = "track"):
+    """Check that ``track`` is a resolved spectrum; inner functions take no names or paths.
+
+    A track given by name or table is resolved once, at the entry
+    (:func:`railride.track.load_track`: the CLI, a :class:`~railride.analysis.cases.TrackCase`,
+    the public functions of :mod:`railride.analysis.random_response`); what
+    they call below receives the spectrum object.
+
+    Parameters
+    ----------
+    track : TrackSpectrum
+        The spectrum.
+    name : str
+        The argument's name, for the message.
+
+    Returns
+    -------
+    TrackSpectrum
+        ``track``.
+
+    Raises
+    ------
+    ArgumentTypeError
+        ``track`` is not a :class:`~railride.track.TrackSpectrum` (e.g. a
+        name or a path: resolve it with :func:`railride.track.load_track`).
+    """
+    if not isinstance(track, TrackSpectrum):
+        raise ArgumentTypeError(f"{name}: expected a resolved TrackSpectrum (railride.track.load_track(...)), "
+                                f"got {type(track).__name__} {str(track)[:60]!r}")
+    return track
 
 
 def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, poles=None,
@@ -73,8 +105,9 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
 
     Parameters
     ----------
-    track : TrackSpectrum or str
-        The spectrum.
+    track : TrackSpectrum
+        The resolved spectrum (:func:`railride.track.load_track`); a name
+        or a path is refused (:func:`resolved_spectrum`).
     speed_kmh : float
         Speed > 0. [km/h]
     params : VehicleParameters, optional
@@ -98,7 +131,7 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
     """
     points_per_decade = integer("points_per_decade", points_per_decade, minimum=1, maximum=_MAX_POINTS)
     points_per_period = integer("points_per_period", points_per_period, minimum=0, maximum=_MAX_POINTS)
-    spec = load_track(track)
+    spec = resolved_spectrum(track)
     v = speed_ms(speed_kmh)
     band_lo, band_hi = spec.band_hz(speed_kmh)
     corners = [v * w / _TWO_PI for w in spec.corner_wavenumbers()]

@@ -50,7 +50,7 @@ from .._results import plain
 from ..comfort.indices import ride_index
 from ..comfort.naming import comfort_indices, index_key
 from ..track.spectra import load_track, speed_ms
-from ._spectral import RIPPLE_TOL, integrate_psd, integration_grid, power_law_tail, psd_variance, ripple_band
+from ._spectral import RIPPLE_TOL, integrate_psd, integration_grid, power_law_tail, psd_variance, resolved_spectrum, ripple_band
 from ._plant import _Plant, _Responses, _TWO_PI, _check_modes, _resolve_weighting
 from .._lti import minimal_realization, series
 from .._validate import complex_array, real_array
@@ -265,6 +265,7 @@ def shared_track_grid(system, signals, spectrum, speed_kmh, params=None):
         End of its ripple band (the coherent PSD is integrated up to it, the
         envelope above). [Hz]
     """
+    spectrum = resolved_spectrum(spectrum)
     wts = {w: _resolve_weighting(w) for w in {w for _, w in signals}}
     plants = {o: _Plant(system, o) for o, _ in signals}
     poles = np.concatenate([_grid_poles(plants[signals[0][0]], None)]

@@ -387,6 +387,7 @@ def _flexibility(study, params, models, speeds) -> dict:
 
     out = {}
     track, speed = study.case.tracks[0], study.case.speeds_kmh[0]
+    spectrum = study.case.spectra[track]                   # resolved once, in the study's case
     w = next((x for x in study.case.weightings if x.startswith("sperling")), "sperling-vertical")
     for name, p in params.items():
         body = p.car_body
@@ -397,10 +398,10 @@ def _flexibility(study, params, models, speeds) -> dict:
         xi = np.round(np.linspace(lo, hi, 21), 6)
         xi[0], xi[-1] = np.ceil(lo * 1e6) / 1e6, np.floor(hi * 1e6) / 1e6     # on the body after rounding
         pts = [f"floor@{x:.6f}" for x in xi]
-        flex = np.array([track_response_rms(models[name], o, track, speed, weighting=w) for o in pts])
-        rig = np.array([track_response_rms(rigid, o, track, speed, weighting=w) for o in pts])
-        sf = speed_sweep(models[name], "z_centre_ddot", track, speeds, weighting=w, label=f"{name}, flexible")
-        sr = speed_sweep(rigid, "z_centre_ddot", track, speeds, weighting=w, label=f"{name}, rigid")
+        flex = np.array([track_response_rms(models[name], o, spectrum, speed, weighting=w) for o in pts])
+        rig = np.array([track_response_rms(rigid, o, spectrum, speed, weighting=w) for o in pts])
+        sf = speed_sweep(models[name], "z_centre_ddot", spectrum, speeds, weighting=w, label=f"{name}, flexible")
+        sr = speed_sweep(rigid, "z_centre_ddot", spectrum, speeds, weighting=w, label=f"{name}, rigid")
         out[name] = FlexibilityResult(name, w, track, float(speed), xi, flex, rig, sf, sr,
                                       tuple(body.bending_frequencies))
     return out
@@ -847,7 +848,7 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
                         r = sw.result()
                         rms, track_name = float(r.rms[hit[0]]), r.track
                     else:
-                        r = ride_metric(m, output, track, speed, weighting=weighting)
+                        r = ride_metric(m, output, study.case.spectra[track], speed, weighting=weighting)
                         rms, track_name = r.rms, r.track
                     unit = m.output_unit(output)
                     comfort.append(ComfortValue(name, track_name, float(speed), output, weighting, rms, unit,
@@ -863,7 +864,8 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
 
     track, speed = study.case.tracks[0], study.case.speeds_kmh[0]
     f = np.geomspace(0.1, 30.0, 1200)
-    psds = {(*sig, float(v)): {name: output_psd(m, sig[0], track, v, frequency_hz=f, weighting=sig[1], label=name)
+    spectrum = study.case.spectra[track]
+    psds = {(*sig, float(v)): {name: output_psd(m, sig[0], spectrum, v, frequency_hz=f, weighting=sig[1], label=name)
                                for name, m in models.items()}
             for v in study.case.speeds_kmh for sig in [*floor, *[("theta_c_ddot", "We")][:len(pitch)]]} \
         if "psd" in parts else {}

@@ -290,6 +290,15 @@ class Case:
     speed_range_kmh: tuple = (40.0, 300.0)
     pitch: bool = True
 
+    @property
+    def spectra(self) -> dict:
+        """The track spectra, each resolved once (:func:`railride.track.load_track`), by track as given."""
+        if "_spectra" not in self.__dict__:
+            from ..track.spectra import load_track
+
+            object.__setattr__(self, "_spectra", {t: load_track(t) for t in self.tracks})
+        return self.__dict__["_spectra"]
+
     def __post_init__(self):
         from ..comfort.filters import weighting_names
         from ..track.spectra import MAX_SPEED_KMH, TRACK_SPECTRA
