@@ -4,11 +4,12 @@
 
 from __future__ import annotations
 import numpy as np
-from .._errors import ModelError, ParameterError
-from .._validate import real_array
-from ..vehicle.linear_model import LinearModel
-from ..vehicle.model import HalfVehicle
-from ..vehicle.parameters import VehicleParameters, check_weight
+from ..._errors import ModelError, ParameterError
+from ..._lti import null_space
+from ..._validate import real_array
+from ...vehicle.linear_model import LinearModel
+from ...vehicle.model import HalfVehicle
+from ...vehicle.parameters import VehicleParameters, check_weight
 
 __all__ = ['COEFFICIENTS', 'OUTPUT_PARTS', 'AffineHalfVehicle', 'stage_coefficients', 'coefficient_weights', 'check_weights']
 
@@ -39,7 +40,7 @@ class AffineHalfVehicle:
         :class:`~railride.vehicle.model.HalfVehicle`. Here a second vehicle
         model plugs into the batched sweeps and the optimizer; the engines
         need its mass matrix diagonal and regular (refused otherwise), unless
-        the vehicle has networks (:mod:`railride.analysis._network_batch`).
+        the vehicle has networks (:mod:`railride.analysis.batched._networks`).
     constants : sequence of str
         Named network constants (``inerter(b_2z = 2000.0)``) that the
         designs vary too, after the four coefficients: a design is then
@@ -81,7 +82,7 @@ class AffineHalfVehicle:
         self.coefficients = COEFFICIENTS + _check_constants(params, constants)
         self.has_networks = params.networks is not None
         if self.has_networks:
-            from ._network_batch import network_parts
+            from ._networks import network_parts
 
             network_parts(self)
             return
@@ -346,7 +347,12 @@ _BLOCK_TOL = 1e-12
 
 
 def _commutant_blocks(M, *parts):
-    """:meth:`AffineHalfVehicle.modal_blocks` from the affine parts (x0, dx) of K and C."""
+    """:meth:`AffineHalfVehicle.modal_blocks` from the affine parts (x0, dx) of K and C.
+
+    The commutant (the matrices ``Z`` with ``X Z = Z X`` for every mass-normalised
+    part ``X``, each scaled to unit largest entry) is the null space of the
+    stacked Kronecker equations by the one test :func:`railride._lti.null_space`.
+    """
     n = M.shape[0]
     h = 1.0 / np.sqrt(np.diag(M))
     mats = []
@@ -362,8 +368,8 @@ def _commutant_blocks(M, *parts):
     eye = np.eye(n)
     # X Z = Z X for every X: (I kron X - X' kron I) vec(Z) = 0 (vec by columns)
     L = np.vstack([np.kron(eye, x) - np.kron(x.T, eye) for x in mats])
-    _, sv, vh = np.linalg.svd(L)
-    null = vh[np.flatnonzero(sv <= 1e-9 * sv[0])] if sv.size == n * n else vh[:0]
+    count, vh = null_space(L)                  # every matrix scaled to unit largest entry
+    null = vh[n * n - count:]
     if null.shape[0] <= 1:
         return single
     rng = np.random.default_rng(12345)
