@@ -9,7 +9,7 @@ import scipy.linalg
 from .._errors import ControllerError
 from .._validate import instance_of, real_number
 from .plants import ActuatedPlant
-from .problem import ControllerDesign, _siso_track_filter, _with_track_states, closed_loop_system, evaluation_outputs
+from .problem import ControllerDesign, _siso_track_filter, _with_track_states, _closed_loop_system, evaluation_outputs
 from .lqr import _require_pbh, lqr_design, lqr_gain
 
 __all__ = ['ACCELEROMETER_NOISE', 'DEFLECTION_SENSOR_NOISE', 'lqg_design', 'sensor_noise_rms', 'DEFAULT_MEASUREMENTS']
@@ -128,7 +128,7 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
     Bn = np.vstack([np.zeros((plant.nstates, len(measurements))), L])
     # the wheel velocities (a plant with E_w) reach the loop through the measurements and the outputs
     Bd = np.vstack([np.zeros((plant.nstates, nw)), L @ Emw])
-    cl = closed_loop_system(plant, Acl, Bcl, Ccl, Dew, "closed_loop_lqg", outs, Bd, plant.velocity_matrix(outs))
+    cl = _closed_loop_system(plant, Acl, Bcl, Ccl, Dew, "closed_loop_lqg", outs, Bd, plant.velocity_matrix(outs))
     info = {"kalman_gain": L, "measurements": tuple(measurements), "measurement_noise_intensity": RN,
             "noise_input": Bn, "estimator": {"A": Ae, "B": Be, "G": Ge, "C": Cme, "D": Dmu}}
     return ControllerDesign("lqg", plant, cl, Ke, prob, float(rho), info)

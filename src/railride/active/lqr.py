@@ -11,7 +11,7 @@ from .._errors import ControllerError
 from .._validate import instance_of, real_number
 from .._lti import pbh_marginal_mode
 from .plants import ActuatedPlant
-from .problem import DEFAULT_COST, FEEDBACK_STATES, ControllerDesign, DesignProblem, cost_performance, _as_matrix, _check_psd, _siso_track_filter, _state_feedback_loop, _with_track_states, closed_loop_system, design_problem, evaluation_outputs
+from .problem import DEFAULT_COST, FEEDBACK_STATES, ControllerDesign, DesignProblem, cost_performance, _as_matrix, _check_psd, _siso_track_filter, _state_feedback_loop, _with_track_states, _closed_loop_system, design_problem, evaluation_outputs
 
 __all__ = ['lqr_gain', 'lqr_design', 'resolve_cost', 'lqr_track_design', 'TRACK_VELOCITY_BANDWIDTH_HZ', 'INFORMATION', 'lqr_cost']
 
@@ -323,7 +323,7 @@ def lqr_track_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho
     Ccl = np.hstack([Ce - Deu @ Kx, wd * Deu @ G_v])
     Dcl = Dew + Deu @ D_F
     Bd = None if prob.B_wd is None else np.vstack([prob.B_wd, np.zeros((nw, nw))])
-    cl = closed_loop_system(plant, Acl, Bcl, Ccl, Dcl, "closed_loop_lqr_track", outs, Bd,
+    cl = _closed_loop_system(plant, Acl, Bcl, Ccl, Dcl, "closed_loop_lqr_track", outs, Bd,
                             plant.velocity_matrix(outs))
     info = {"track_gain": G, "velocity_bandwidth_hz": float(velocity_bandwidth_hz),
             "information": INFORMATION["lqr-track"], "riccati": P,

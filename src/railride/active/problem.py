@@ -13,7 +13,7 @@ from .._validate import describe, instance_of, real_array, real_number
 from .._lti import tf_realization
 from .plants import ActuatedPlant
 
-__all__ = ['FORCE_SCALE_N', 'DEFLECTION_SCALE_M', 'DesignProblem', 'ControllerDesign', 'default_performance', 'design_problem', 'passive_design', 'evaluation_outputs', 'COSTS', 'DEFAULT_COST', 'cost_performance', 'FEEDBACK_STATES', 'physical_state_shift', 'closed_loop_system']
+__all__ = ['FORCE_SCALE_N', 'DEFLECTION_SCALE_M', 'DesignProblem', 'ControllerDesign', 'default_performance', 'design_problem', 'passive_design', 'evaluation_outputs', 'COSTS', 'DEFAULT_COST', 'cost_performance', 'FEEDBACK_STATES', 'physical_state_shift']
 
 
 #: Reference actuator force of the cost, ``F_ref``. [N]
@@ -444,11 +444,11 @@ def _state_feedback_loop(plant: ActuatedPlant, prob: DesignProblem | None, K: np
         raise ControllerError(f"feedback: expected one of {', '.join(FEEDBACK_STATES)}, got {feedback!r}")
     # the gain acts on x (and on S w): the wheel velocity reaches the loop only through B_wd and E_w
     Bd = None if prob is None else prob.B_wd
-    return closed_loop_system(plant, Acl, Bcl, Ccl, Dcl, f"closed_loop_{name}", outs, Bd,
+    return _closed_loop_system(plant, Acl, Bcl, Ccl, Dcl, f"closed_loop_{name}", outs, Bd,
                               plant.velocity_matrix(outs))
 
 
-def closed_loop_system(plant: ActuatedPlant, A, B, C, D, name: str, outputs, B_d=None, D_d=None):
+def _closed_loop_system(plant: ActuatedPlant, A, B, C, D, name: str, outputs, B_d=None, D_d=None):
     """A closed loop on ``plant`` as a named system driven by the track.
 
     ``x' = A x + B w + B_d w_dot``, ``y = C x + D w + D_d w_dot``. For a
