@@ -212,14 +212,20 @@ def realize(part, M, K, C, K_u, C_u, C_q, C_v, C_a, D_u, D_v):
         C_a = C_a[:, :, rest]
     I, J = part.massive, part.damped
     nI, nJ, k = I.size, J.size, K_u.shape[2]
-    Minv = solve_each(_sub(M, I, I), np.broadcast_to(np.eye(nI), (N, nI, nI)))
+    MI = _sub(M, I, I)
+    if N > 1 and np.array_equal(MI, np.broadcast_to(MI[:1], MI.shape)):   # one mass matrix (no inertance varies)
+        Minv = np.broadcast_to(solve_each(MI[:1], np.eye(nI)[None]), MI.shape)
+    else:
+        Minv = solve_each(MI, np.broadcast_to(np.eye(nI), (N, nI, nI)))
     good = np.isfinite(Minv).all(axis=(1, 2))
     ok &= good
     Minv = np.where(good[:, None, None], Minv, 0.0)
     if nJ:
         CJ = _sub(C, J, J)
         with np.errstate(divide="ignore", invalid="ignore"):
-            good = np.linalg.cond(CJ) <= _DAMPING_COND
+            # one massless damped node: cond = 1 for a finite non-zero damping (no SVD per design)
+            good = (np.isfinite(CJ[:, 0, 0]) & (CJ[:, 0, 0] != 0) if nJ == 1
+                    else np.linalg.cond(CJ) <= _DAMPING_COND)
         ok &= good
         CJ = np.where(good[:, None, None], CJ, np.eye(nJ))
         X = np.linalg.solve(CJ, np.concatenate([_sub(C, J, I), _sub(K, J, I), _sub(K, J, J), K_u[:, J],
@@ -367,16 +373,22 @@ def block_modes(evaluator, theta, b):
     """
     theta = np.asarray(theta, dtype=float)
     parts = evaluator._block_parts()[b]
-    K, C, Ku, Cu, Cq, Cv, Ca, M = (x0[None] + np.tensordot(theta, dx, axes=(1, 0)) for x0, dx in parts)
-    zero = np.zeros((theta.shape[0], Cq.shape[1], Ku.shape[2]))
+    n = theta.shape[0]
+    # a part no coefficient changes (M without a named inertance) is its base, broadcast
+    K, C, Ku, Cu, Cq, Cv, Ca, M = (x0[None] + np.tensordot(theta, dx, axes=(1, 0)) if np.any(dx)
+                                   else np.broadcast_to(x0, (n,) + x0.shape) for x0, dx in parts)
+    zero = np.zeros((n, Cq.shape[1], Ku.shape[2]))
     A, B, Cs, D, E, ok = realize(evaluator._partitions[b], M, K, C, Ku, Cu, Cq, Cv, Ca, zero, zero)
     lam, V = np.linalg.eig(A)
     Vi = inverse_each(V)
     with np.errstate(over="ignore", invalid="ignore"):
         nvi = np.einsum("gij,gij->g", Vi, Vi.conj()).real
     nvi = np.where(ok, nvi, np.inf)
-    VB = np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2)                    # (N, k, m)
+    if not np.isfinite(nvi).all():                                   # a singular V: NaN rows
+        Vi = np.nan_to_num(Vi)
+    VB = np.swapaxes(Vi @ B, 1, 2)                                   # (N, k, m)
     CV = Cs @ V
     nv = np.full(theta.shape[0], float(A.shape[1]))
     return (np.arange(theta.shape[0]), lam, CV[:, :, None, :] * VB[:, None, :, :], nv, nvi, D, E,
             system_scale(A))
+
