@@ -7,7 +7,7 @@ provide; the ``.plot()`` methods of the layers above import it).
 from .._lazy import attach
 
 _EXPORTS = {
-    "design_plots": ['plot_sweep_map', 'plot_optimization_map', 'plot_pareto_front'],
+    "design_plots": ['plot_sweep_map', 'plot_sweep_line', 'plot_optimization_map', 'plot_pareto_front'],
     "reproduction_plots": ['plot_time_history', 'plot_ride_index_over_time', 'write_reproduction_figures', 'PAPER_FIGURE_OF'],
     "response_plots": ['plot_bode', 'plot_psd', 'plot_speed_sweep', 'plot_simulation', 'plot_track_profile', 'save_figure', 'plot_frequency_response', 'plot_ride_metrics'],
     "signal_labels": ['signal_label', 'weighting_label'],

@@ -14,7 +14,7 @@ import numpy as np
 from .._validate import provides
 from .study_plots import plot_weight_map
 
-__all__ = ["plot_sweep_map", "plot_optimization_map", "plot_pareto_front"]
+__all__ = ["plot_sweep_map", "plot_sweep_line", "plot_optimization_map", "plot_pareto_front"]
 
 
 def _axes(ax):
@@ -120,6 +120,45 @@ def plot_sweep_map(result, ax=None, significance_pct: float = 1.0):
     _mark_optimum(ax, o, f"optimum: primary {o['primary']:.3g}, secondary {o['secondary']:.3g}, {what}")
     _keep_inside(ax, result.secondary, result.primary)
     _finish(ax, f"RMS of {result.output}{w} ({result.case['case']} case)\n{note}")
+    return ax
+
+
+def plot_sweep_line(result, axis: str, unit: str, ax=None):
+    """A sweep's RMS against one axis (a named network constant or a weight), the optimum marked.
+
+    Parameters
+    ----------
+    result : railride.design.SweepResult
+        The sweep; every other axis has one value.
+    axis : str
+        The axis drawn (a key of ``result.axes``).
+    unit : str
+        Its unit (``"-"`` for a weight).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    from ..comfort.naming import index_label
+
+    provides("result", result, ("axes", "rms", "optimum", "index_key", "unit", "weighting", "output", "case"),
+             "a SweepResult (sweep)")
+    ax = _axes(ax)
+    x = np.asarray(result.axes[axis], float)
+    y = np.asarray(result.rms, float).reshape(x.size)
+    ru = (result.unit or "").split(" ")[0]
+    w = f", {result.weighting}-weighted" if result.weighting else ""
+    o = result.optimum
+    key = result.index_key
+    what = f"{index_label(key)} {o['ride_index']:.4f}" if key else f"RMS {o['rms']:.4g} {ru}"
+    ax.plot(x, y, "o-", color="C0", ms=3, label="designs swept")
+    ax.plot([o[axis]], [o["rms"]], marker="*", ms=14, color="#d62728", markeredgecolor="white", ls="none",
+            zorder=6, label=f"optimum: {axis} {o[axis]:.4g} {unit}, {what}")
+    ax.set_xlabel(f"{axis} [{unit}]")
+    ax.set_ylabel(f"RMS {result.output}{w} [{ru}]")
+    _finish(ax, f"RMS of {result.output}{w} ({result.case['case']} case)")
     return ax
 
 
