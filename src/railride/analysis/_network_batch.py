@@ -228,8 +228,9 @@ def realize(part, M, K, C, K_u, C_u, C_q, C_v, C_a, D_u, D_v):
                     else np.linalg.cond(CJ) <= _DAMPING_COND)
         ok &= good
         CJ = np.where(good[:, None, None], CJ, np.eye(nJ))
-        X = np.linalg.solve(CJ, np.concatenate([_sub(C, J, I), _sub(K, J, I), _sub(K, J, J), K_u[:, J],
-                                                C_u[:, J]], axis=2))
+        rhs = np.concatenate([_sub(C, J, I), _sub(K, J, I), _sub(K, J, J), K_u[:, J], C_u[:, J]], axis=2)
+        # one node: the reciprocal times the rows, as LAPACK's solve computes it (bit for bit)
+        X = rhs * (1.0 / CJ) if nJ == 1 else np.linalg.solve(CJ, rhs)
     else:
         X = np.zeros((N, 0, 2 * nI + 2 * k))
     XC, XK, XKJ, XKu, XCu = np.split(X, np.cumsum([nI, nI, nJ, k]), axis=2)
