@@ -110,7 +110,8 @@ def main(argv=None) -> int:
         print(json.dumps(info))
         return 0
     print(f"reference: {info['ref_us']:.0f} us per design (spread {info['ref_spread']:.2f}), "
-          f"{args.designs} designs, median of {args.repeats}, {'wall' if args.wall else 'CPU'} time")
+          f"{args.designs} designs, median of {args.repeats}, {'wall' if args.wall else 'CPU'} time, "
+          f"load average {os.getloadavg()[0]:.2f}")
     for k in ("plain", "maxwell"):
         print(f"  {k:8s} {info['engines'][k]:24s} {info['rate'][k]:9.0f} designs/s   "
               f"{info['at_310'][k]:9.0f} at 310 us")
