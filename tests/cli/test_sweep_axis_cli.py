@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from railride.analysis.batch import TrackCase
+from railride.analysis.cases import TrackCase
 from railride.cli import main
 from railride.design.sweeps import sweep
 from railride.vehicle.networks import Networks

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from railride._errors import ParameterError
-from railride.analysis.batch import TrackCase
+from railride.analysis.cases import TrackCase
 from railride.analysis.random_response import ride_metric
 from railride.design.damper_problem import DamperProblem
 from railride.design.optimization import optimize_dampers
@@ -27,7 +27,7 @@ MOUNT = "parallel(spring(k_2x), series(damper(c_2x), spring(k_m = 5.0e6)))"
 TRACK = TrackCase("erri-low", 120.0)
 FLOOR = ("z_front_ddot", "z_centre_ddot", "z_rear_ddot")
 #: residue engine against the covariance method, both exact: roundoff and the
-#: conditioning of the eigenvectors (the tolerance of tests/analysis/test_network_batch.py)
+#: conditioning of the eigenvectors (the tolerance of tests/analysis/test_batched_networks.py)
 EXACT = 1e-7
 
 

@@ -255,7 +255,7 @@ def sweep(primary=(1.0,), secondary=(1.0,), case=None, output: str = "theta_c_dd
 
     The grid is every combination of ``primary``, ``secondary`` and the
     values of each constant; the designs are evaluated together by the batch
-    engine (:class:`~railride.analysis.batch.ResponseEvaluator`; a vehicle
+    engine (:class:`~railride.analysis.batched.evaluator.ResponseEvaluator`; a vehicle
     with networks by its network engines, no loop over the designs).
 
     Parameters
