@@ -98,27 +98,26 @@ def _check_fill(pages):
 
 
 def _check(path):
+    """The frame, fill and text checks; returns (text, pages): parsing a PDF is most of these tests' time."""
     pages = _pages(path)
     _check_frame(pages)
     _check_fill(pages)
-    return _check_text(pages)
+    return _check_text(pages), pages
 
 
 @pytest.mark.slow
 def test_default_report_layout(tmp_path):
     out = tmp_path / "default.pdf"
     r = build_study_report(rr.Study.quick(), out)
-    text = _check(out)
-    assert r["pages"] == len(_pages(out))
+    text, pages = _check(out)
+    assert r["pages"] == len(pages)
     assert text.index("Executive summary") < text.index("Assumptions and method")
     assert "Table 2" in text.splitlines()[1] or "Table 2" in text[:400]       # the vehicle on the title page
 
 
 @pytest.mark.slow
-def test_example_report_layout_names_the_vehicle_by_file_name(tmp_path):
-    out = tmp_path / "example.pdf"
-    build_study_report(rr.load_study(EXAMPLES / "study.toml"), out)
-    text = _check(out)
+def test_example_report_layout_names_the_vehicle_by_file_name(example_report):
+    text, _ = _check(example_report[2])
     assert "coach45.toml" in text and str(EXAMPLES) not in text         # never an absolute path
 
 
@@ -131,7 +130,7 @@ def test_five_designs_three_speeds_report_layout_and_source(tmp_path):
     out, src = tmp_path / "five.pdf", tmp_path / "src"
     res = rr.evaluate_study(rr.load_study(f))
     r = build_study_report(res, out, source_dir=src)
-    text = _check(out)
+    text, pages = _check(out)
     names = ("as given", "no longitudinal", "c_2x x3", "soft primary", "stiff secondary")
     # the ranking table: at every floor point and speed, the designs by their RMS in the results, lowest first
     flat = " ".join(text.split())
@@ -147,10 +146,10 @@ def test_five_designs_three_speeds_report_layout_and_source(tmp_path):
     again = tmp_path / "again.pdf"
     again.write_bytes(typst.compile(str(src / "report.typ"), root=str(src), ignore_system_fonts=True))
     assert again.read_bytes() == out.read_bytes()
-    assert [p[4] for p in _pages(again)] == [p[4] for p in _pages(out)]
+    assert [p[4] for p in _pages(again)] == [p[4] for p in pages]
     assert not list(tmp_path.glob("*.tmp")) and sorted(p.name for p in tmp_path.iterdir()) == \
         ["again.pdf", "five.pdf", "five.toml", "src"]
-    assert r["figures"] >= 3 and r["pages"] == len(_pages(out))
+    assert r["figures"] >= 3 and r["pages"] == len(pages)
 
 
 def test_prose_typesets_code_notation():

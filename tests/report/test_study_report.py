@@ -16,10 +16,8 @@ def _text(path):
 
 
 @pytest.mark.slow
-def test_example_study_report(tmp_path):
-    s = rr.load_study(EXAMPLES / "study.toml")
-    out = tmp_path / "coach.pdf"
-    r = build_study_report(s, out)
+def test_example_study_report(example_report):
+    s, r, out = example_report
     text = _text(out)
     assert "baseline" in text and "soft-primary" in text
     assert "Assumptions and method" in text
@@ -82,6 +80,7 @@ def _count_progress(study, sections, tmp_path):
     return report_steps(study, sections), calls
 
 
+@pytest.mark.slow
 def test_report_steps_is_the_number_of_progress_calls(tmp_path):
     # the flexible study: 1 design + the speed step + 1 skyhook design + 2 sections = 5
     total, calls = _count_progress(_flexible_active_study(), ["flexibility", "active"], tmp_path)
