@@ -247,6 +247,7 @@ def lmi_design(vertical):
     return h2_lmi_design(vertical, rho=0.1)
 
 
+@pytest.mark.slow                                  # the lmi_design fixture: a 27-state LMI, 3-4 s
 def test_h2_lmi_agrees_with_lqr_on_the_vehicle(vertical, lmi_design):
     # Two independent methods on the 27-state vehicle problem (18 plant + 9
     # Sperling filter states): cvxpy/Clarabel LMI vs the Riccati equation.
@@ -260,6 +261,7 @@ def test_h2_lmi_agrees_with_lqr_on_the_vehicle(vertical, lmi_design):
     assert lmi_design.max_real_pole < 0
 
 
+@pytest.mark.slow                                  # the lmi_design fixture
 def test_h2_lmi_is_a_lower_bound_for_other_gains(vertical, lmi_design):
     # Any other stabilizing state feedback (here skyhook, extended by zero on
     # the filter states) has a larger H2 cost on the same problem.

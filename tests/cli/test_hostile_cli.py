@@ -200,6 +200,7 @@ def test_sigint_during_imports_is_one_line_exit_130(tmp_path):
     assert "Traceback" not in err and err.count("\n") == 1
 
 
+@pytest.mark.slow                                  # a fresh interpreter each: about 3.5 s
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT])
 def test_signal_while_writing_leaves_no_temporary(tmp_path, sig):
     out_dir = tmp_path / "out"

@@ -31,7 +31,8 @@ def _argv(name, tmp_path):
     return ["--out-dir", str(tmp_path)] if name == "flexible_body" else []
 
 
-SCRIPTS = ["parameter_sets", "optimize_dampers", "flexible_body"]
+# flexible_body takes 3-6 s a run (its FE reference): slow
+SCRIPTS = ["parameter_sets", "optimize_dampers", pytest.param("flexible_body", marks=pytest.mark.slow)]
 
 
 @pytest.mark.parametrize("name", SCRIPTS)

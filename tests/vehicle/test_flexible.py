@@ -327,6 +327,7 @@ def ride_numbers(fe):
     return _quadrature_rms(H_fe, f), _quadrature_rms(H_mod, f), m
 
 
+@pytest.mark.slow                                  # the ride_numbers fixture: 4,000 FE solves
 def test_centre_floor_sperling_rms_fe_vs_modal_vs_engine(ride_numbers):
     fe_rms, mod_rms, m = ride_numbers
     assert mod_rms == pytest.approx(fe_rms, rel=1e-3)       # truncation, as in the response test
@@ -345,6 +346,7 @@ def _beam_csv(path, n_modes, n_pts=201, L=L0):
     return path
 
 
+@pytest.mark.slow                                  # the ride_numbers fixture: 4,000 FE solves
 def test_cli_flags_toml_and_fe_table_give_the_same_centre_floor_number(tmp_path, capsys, ride_numbers):
     common = ["ride", "--track", "erri-low", "--speed", "120", "--output", "z_centre_ddot",
               "--weighting", "sperling-vertical", "--json"]

@@ -88,6 +88,7 @@ def test_modal_mass_row_refused_when_wrong(tmp_path):
         read_mode_shapes(_csv(tmp_path / "b.csv", (1.0,), modal_row=[-3.0]))
 
 
+@pytest.mark.slow                                  # the ride of the unnormalised table's body: ~3 s
 def test_cli_prints_the_warning_once(tmp_path, capsys):
     path = _csv(tmp_path / "u.csv", (math.sqrt(P0.m_c) / 2,))
     rc = main(["ride", "--track", "erri-low", "--speed", "120", "--output", "z_centre_ddot", "--bending", "9",
