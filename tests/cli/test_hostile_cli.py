@@ -145,9 +145,10 @@ def test_hostile_cli_case_is_refused_cleanly(capsys, files, argv, needle):
 
 
 def test_valid_data_that_used_to_be_refused(capsys, tmp_path):
-    # simulate at 30 kHz, then evaluate its own output (the stamps used to be %.6f)
+    # simulate at 30 kHz, then evaluate its own output (the stamps used to be %.6f; 1 s is
+    # 30,000 of them, a third of the 2 s run's time)
     csv = tmp_path / "s.csv"
-    rc, _, err = _run(capsys, ["simulate", "--csv", str(csv), "--duration", "2", "--fs", "30000"])
+    rc, _, err = _run(capsys, ["simulate", "--csv", str(csv), "--duration", "1", "--fs", "30000"])
     assert rc == 0, err
     rc, out, err = _run(capsys, ["evaluate", str(csv), "--channel", "z_c_ddot", "--json"])
     assert rc == 0 and '"fs_hz": 30000.0' in out, err

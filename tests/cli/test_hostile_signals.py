@@ -141,7 +141,8 @@ def test_file_size_limit_is_one_line_naming_the_output(tmp_path):
     out.write_text("old")
     env = {**os.environ, "PYTHONPATH": SRC, "OPENBLAS_NUM_THREADS": "1"}
     p = subprocess.run([sys.executable, "-c", "import sys; from railride.cli import main; sys.exit(main())",
-                        "simulate", "--duration", "60", "--csv", str(out)], env=env, cwd=tmp_path,
+                        # 5 s of output is 1 MB, five times the 200 kB limit (60 s took 3-5 s of simulation)
+                        "simulate", "--duration", "5", "--csv", str(out)], env=env, cwd=tmp_path,
                        capture_output=True, text=True, preexec_fn=_limit_file_size, timeout=600)
     assert p.returncode == 2, p.stderr
     assert p.stderr.count("\n") == 1 and "Traceback" not in p.stderr, p.stderr

@@ -118,7 +118,7 @@ def test_insignificant_difference_is_flagged():
     # differs by less than 1 % on erri-low at 120 km/h (0.2 %, see docs).
     s = rr.Study.quick()
     s = rr.Study(s.title, s.vehicle, s.vehicle_source, s.designs, s.case)
-    r = rr.evaluate_study(s)
+    r = rr.evaluate_study(s, parts=("comfort",))          # the comparisons come from the comfort values
     front = [c for c in r.comparisons if c.key[2:] == ("z_front_ddot", "sperling-vertical")][0]
     assert abs(front.change_pct) < 1.0 and not front.significant
     assert math.isfinite(front.rms)
@@ -151,13 +151,19 @@ def _one_point(vehicle, source, **kw):
                     rr.Case(points=("z_front_ddot",), speeds_kmh=(120.0,)), **kw)
 
 
-def test_paper_part_is_the_library_reproduction_of_the_study_vehicle():
+@pytest.fixture(scope="module")
+def table2_paper():
+    """The paper part of the Table 2 study, evaluated once (two tests read it; ~1.5 s)."""
+    return rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("paper",))
+
+
+def test_paper_part_is_the_library_reproduction_of_the_study_vehicle(table2_paper):
     # the "paper" part holds what the paper layer computes for the study's vehicle
     # (plumbing: the same calls as `railride reproduce` and `railride audit`)
     from railride.paper.equation_audit import audit
     from railride.paper.reproduction import reproduce
 
-    r = rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("paper",))
+    r = table2_paper
     p = r.paper
     assert isinstance(p, rr.study.PaperReproduction)
     assert p.reproduction.settings["formulation"] == "lagrange"
@@ -173,14 +179,14 @@ def test_paper_part_is_the_library_reproduction_of_the_study_vehicle():
     assert "Paper reproduction" in str(p)
 
 
-def test_paper_part_only_when_the_study_includes_the_reproduction():
+def test_paper_part_only_when_the_study_includes_the_reproduction(table2_paper):
     other = rr.VehicleParameters().replace(m_c=41750.0)
     assert rr.evaluate_study(_one_point(other, "inline"), parts=("paper",)).paper is None
     assert rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2", reproduce_paper=False),
                              parts=("paper",)).paper is None
     assert rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("comfort",)).paper is None
     asked = rr.evaluate_study(_one_point(other, "inline", reproduce_paper=True), parts=("paper",)).paper
-    table2 = rr.evaluate_study(_one_point(rr.VehicleParameters(), "Table 2"), parts=("paper",)).paper
+    table2 = table2_paper.paper
     # computed for the study's own (heavier) vehicle: its body modes are lower than Table 2's
     f = lambda p: [r["lagrange_hz"] for r in p.audit.effects["mode_comparison"]]  # noqa: E731
     assert min(f(asked)) < min(f(table2))
