@@ -23,8 +23,9 @@ def test_example_study_report(example_report):
     assert "Assumptions and method" in text
     assert "Table 2 (1, 1)" not in text and "Tables 4 and 5" not in text      # no paper reproduction
     assert "reproduction" not in r["sections"]
-    # each design's front-floor Sperling W_z, as computed by the study evaluation
-    res = rr.evaluate_study(s)
+    # each design's front-floor Sperling W_z, as computed by the study evaluation (its comfort
+    # part: the values are the same bits as the full evaluation's, in 2/3 of the time)
+    res = rr.evaluate_study(s, parts=("comfort",))
     for name in ("baseline", "soft-primary"):
         wz = res.value(name, "z_front_ddot", "sperling-vertical").indices["sperling_wz"]
         assert f"{wz:.3f}" in text
