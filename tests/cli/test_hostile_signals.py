@@ -213,6 +213,7 @@ def _silent_server():
     return srv, held
 
 
+@pytest.mark.slow                                  # waits 1 s + the 2 s join margin by design, and imports dask
 @pytest.mark.skipif(importlib.util.find_spec("distributed") is None, reason="needs dask.distributed")
 def test_scheduler_wait_is_bounded():
     import socket
