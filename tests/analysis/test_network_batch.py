@@ -101,9 +101,11 @@ def test_plain_model_unchanged():
 
 
 @pytest.mark.parametrize("nets", [
-    {"secondary_longitudinal": "parallel(spring(k_2x), series(damper(c_2x), spring(5.0e6)))",
-     "primary_vertical": "parallel(spring(k_1z), damper(c_1z), series(spring(1.0e6), "
-                         "parallel(spring(2.0e6), series(spring(3.0e6), damper(1.0e4)))))"},
+    pytest.param(                                      # its covariance reference: ~4 s
+        {"secondary_longitudinal": "parallel(spring(k_2x), series(damper(c_2x), spring(5.0e6)))",
+         "primary_vertical": "parallel(spring(k_1z), damper(c_1z), series(spring(1.0e6), "
+                             "parallel(spring(2.0e6), series(spring(3.0e6), damper(1.0e4)))))"},
+        marks=pytest.mark.slow),
     {"secondary_vertical": "parallel(spring(k_2z), damper(c_2z), series(spring(1.0e6), inerter(500.0)))"},
 ])
 def test_residue_blocks_with_flexible_body_and_junctions(nets):

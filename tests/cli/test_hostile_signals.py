@@ -135,6 +135,7 @@ def _limit_file_size():
     resource.setrlimit(resource.RLIMIT_FSIZE, (200_000, 200_000))
 
 
+@pytest.mark.slow                                  # a fresh interpreter's imports: 2.5-4.5 s measured
 @pytest.mark.skipif(not hasattr(resource, "RLIMIT_FSIZE"), reason="needs RLIMIT_FSIZE")
 def test_file_size_limit_is_one_line_naming_the_output(tmp_path):
     out = tmp_path / "s.csv"
