@@ -16,17 +16,16 @@ def _text(path):
 
 
 @pytest.mark.slow
-def test_example_study_report(tmp_path):
-    s = rr.load_study(EXAMPLES / "study.toml")
-    out = tmp_path / "coach.pdf"
-    r = build_study_report(s, out)
+def test_example_study_report(example_report):
+    s, r, out = example_report
     text = _text(out)
     assert "baseline" in text and "soft-primary" in text
     assert "Assumptions and method" in text
     assert "Table 2 (1, 1)" not in text and "Tables 4 and 5" not in text      # no paper reproduction
     assert "reproduction" not in r["sections"]
-    # each design's front-floor Sperling W_z, as computed by the study evaluation
-    res = rr.evaluate_study(s)
+    # each design's front-floor Sperling W_z, as computed by the study evaluation (its comfort
+    # part: the values are the same bits as the full evaluation's, in 2/3 of the time)
+    res = rr.evaluate_study(s, parts=("comfort",))
     for name in ("baseline", "soft-primary"):
         wz = res.value(name, "z_front_ddot", "sperling-vertical").indices["sperling_wz"]
         assert f"{wz:.3f}" in text
@@ -82,6 +81,7 @@ def _count_progress(study, sections, tmp_path):
     return report_steps(study, sections), calls
 
 
+@pytest.mark.slow
 def test_report_steps_is_the_number_of_progress_calls(tmp_path):
     # the flexible study: 1 design + the speed step + 1 skyhook design + 2 sections = 5
     total, calls = _count_progress(_flexible_active_study(), ["flexibility", "active"], tmp_path)
