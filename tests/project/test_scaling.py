@@ -234,8 +234,9 @@ def test_dask_workers_run_one_blas_thread(cluster):
 def test_parallel_tasks_are_the_serial_chunks():
     # 10 chunks of 7 designs: one task each, progress in order, and the numbers exactly the
     # serial ones (the same chunks)
-    from railride.analysis.affine import AffineHalfVehicle, stage_coefficients
-    from railride.analysis.batch import ResponseEvaluator, TrackCase
+    from railride.analysis.batched.affine import AffineHalfVehicle, stage_coefficients
+    from railride.analysis.batched.evaluator import ResponseEvaluator
+    from railride.analysis.cases import TrackCase
 
     am = AffineHalfVehicle()
     w = np.random.default_rng(3).uniform(0.0, 3.0, size=(70, 2))

@@ -9,7 +9,7 @@ import scipy.linalg
 from .._errors import ControllerError
 from .._validate import instance_of, real_number
 from .plants import ActuatedPlant
-from .problem import ControllerDesign, _siso_track_filter, _with_track_states, evaluation_outputs
+from .problem import ControllerDesign, _siso_track_filter, _with_track_states, _closed_loop_system, evaluation_outputs
 from .lqr import _require_pbh, lqr_design, lqr_gain
 
 __all__ = ['ACCELEROMETER_NOISE', 'DEFLECTION_SENSOR_NOISE', 'lqg_design', 'sensor_noise_rms', 'DEFAULT_MEASUREMENTS']
@@ -57,7 +57,10 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
         bogies and the deflections of the secondary suspensions. Bogie
         accelerometers are not used: from wheel displacements their signals
         are improper (the primary dampers pass the track velocity), so they
-        are not outputs of the displacement-form plant.
+        are not outputs of the displacement-form plant; a plant in the
+        wheel-velocity form (an inerter between bogie and body) has them
+        and may measure them (the estimator takes the track velocity from
+        the shaping filter's states).
     accelerometer_noise : float
         One-sided noise density of each accelerometer (outputs ``*_ddot``). [m/s^2/sqrt(Hz)]
     deflection_noise : float
@@ -90,7 +93,11 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
     Ae, Be, Ge, Ct = _with_track_states(prob, tf)
     nt = Ae.shape[0] - nd
     Cm, Dmw, Dmu = plant.output_matrices(measurements)
-    Cme = np.hstack([Cm, np.zeros((len(measurements), nd - plant.nstates)), Dmw @ Ct])
+    Emw = plant.velocity_matrix(measurements)     # zero unless the plant takes the wheel velocities
+    Cmt = Dmw @ Ct
+    if plant.E_w is not None:                     # w_dot = Ct At x_t (relative degree two, checked above)
+        Cmt = Cmt + Emw @ Ct @ scipy.linalg.block_diag(*[tf.A] * nw)
+    Cme = np.hstack([Cm, np.zeros((len(measurements), nd - plant.nstates)), Cmt])
     dens = np.array([accelerometer_noise if o.endswith("_ddot") else deflection_noise
                      for o in measurements])
     RN = np.diag(dens ** 2 / 2.0)     # two-sided intensity of a one-sided density
@@ -119,7 +126,9 @@ def lqg_design(plant: ActuatedPlant, track_filter: control.StateSpace, rho: floa
     Bcl = np.vstack([Bw, L @ Dmw])
     Ccl = np.hstack([Ce, -Deu @ Ke])
     Bn = np.vstack([np.zeros((plant.nstates, len(measurements))), L])
-    cl = control.ss(Acl, Bcl, Ccl, Dew, inputs=list(plant.track_inputs), outputs=outs, name="closed_loop_lqg")
+    # the wheel velocities (a plant with E_w) reach the loop through the measurements and the outputs
+    Bd = np.vstack([np.zeros((plant.nstates, nw)), L @ Emw])
+    cl = _closed_loop_system(plant, Acl, Bcl, Ccl, Dew, "closed_loop_lqg", outs, Bd, plant.velocity_matrix(outs))
     info = {"kalman_gain": L, "measurements": tuple(measurements), "measurement_noise_intensity": RN,
             "noise_input": Bn, "estimator": {"A": Ae, "B": Be, "G": Ge, "C": Cme, "D": Dmu}}
     return ControllerDesign("lqg", plant, cl, Ke, prob, float(rho), info)

@@ -4,15 +4,16 @@ References: the single-design functions, design by design (the model built
 from the design's parameters, `ride_metric` with its covariance method
 (exact, Lyapunov) or its frequency method, and the model's direct
 frequency response); they share no code with the batched realization of
-railride.analysis._network_batch but the model's matrices.
+railride.analysis.batched._networks but the model's matrices.
 """
 
 import numpy as np
 import pytest
 
 from railride._errors import ParameterError
-from railride.analysis.affine import AffineHalfVehicle
-from railride.analysis.batch import ResponseEvaluator, SineCase, TrackCase
+from railride.analysis.batched.affine import AffineHalfVehicle
+from railride.analysis.batched.evaluator import ResponseEvaluator
+from railride.analysis.cases import SineCase, TrackCase
 from railride.analysis.random_response import ride_metric
 from railride.vehicle.model import HalfVehicle
 from railride.vehicle.networks import Networks
@@ -101,9 +102,11 @@ def test_plain_model_unchanged():
 
 
 @pytest.mark.parametrize("nets", [
-    {"secondary_longitudinal": "parallel(spring(k_2x), series(damper(c_2x), spring(5.0e6)))",
-     "primary_vertical": "parallel(spring(k_1z), damper(c_1z), series(spring(1.0e6), "
-                         "parallel(spring(2.0e6), series(spring(3.0e6), damper(1.0e4)))))"},
+    pytest.param(                                      # its covariance reference: ~4 s
+        {"secondary_longitudinal": "parallel(spring(k_2x), series(damper(c_2x), spring(5.0e6)))",
+         "primary_vertical": "parallel(spring(k_1z), damper(c_1z), series(spring(1.0e6), "
+                             "parallel(spring(2.0e6), series(spring(3.0e6), damper(1.0e4)))))"},
+        marks=pytest.mark.slow),
     {"secondary_vertical": "parallel(spring(k_2z), damper(c_2z), series(spring(1.0e6), inerter(500.0)))"},
 ])
 def test_residue_blocks_with_flexible_body_and_junctions(nets):

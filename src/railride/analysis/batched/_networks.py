@@ -17,7 +17,7 @@ not regular (a zero damper leaves a massless node undamped, a zero inertance
 leaves a node without mass) is flagged and the engines solve it directly
 (``K + s C + s^2 M``, regular there).
 
-The engines (:mod:`railride.analysis.batch`) use it as follows: the sine
+The engines (:mod:`railride.analysis.batched.evaluator`) use it as follows: the sine
 engine solves ``K + s C + s^2 M`` with the designs' ``M``; the grid engine
 takes the modal form of the batched realization; the residue engine
 (:class:`NetworkResidueEvaluator`) takes its poles and residues in one
@@ -29,11 +29,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._errors import ModelError, ParameterError
-from .._lti import system_scale
-from ..vehicle.linear_model import LinearModel
-from .._lti import inverse_each
-from ._batch_linalg import solve_each
+from ..._errors import ModelError, ParameterError
+from ..._lti import system_scale
+from ...vehicle.linear_model import LinearModel
+from ..._lti import inverse_each
+from ._linalg import solve_each
 
 __all__ = ["network_parts", "network_realization", "realize", "network_blocks", "block_parts", "block_modes", "Partition"]
 
@@ -76,7 +76,7 @@ class Partition:
 
 
 def network_parts(affine) -> None:
-    """Fill an :class:`~railride.analysis.affine.AffineHalfVehicle` of a vehicle with networks.
+    """Fill an :class:`~railride.analysis.batched.affine.AffineHalfVehicle` of a vehicle with networks.
 
     The affine parts ``x = x0 + sum_i theta_i dx_i`` of ``M, K, C, K_u, C_u``
     and the output rows, differenced at the base design and at each
@@ -212,18 +212,25 @@ def realize(part, M, K, C, K_u, C_u, C_q, C_v, C_a, D_u, D_v):
         C_a = C_a[:, :, rest]
     I, J = part.massive, part.damped
     nI, nJ, k = I.size, J.size, K_u.shape[2]
-    Minv = solve_each(_sub(M, I, I), np.broadcast_to(np.eye(nI), (N, nI, nI)))
+    MI = _sub(M, I, I)
+    if N > 1 and np.array_equal(MI, np.broadcast_to(MI[:1], MI.shape)):   # one mass matrix (no inertance varies)
+        Minv = np.broadcast_to(solve_each(MI[:1], np.eye(nI)[None]), MI.shape)
+    else:
+        Minv = solve_each(MI, np.broadcast_to(np.eye(nI), (N, nI, nI)))
     good = np.isfinite(Minv).all(axis=(1, 2))
     ok &= good
     Minv = np.where(good[:, None, None], Minv, 0.0)
     if nJ:
         CJ = _sub(C, J, J)
         with np.errstate(divide="ignore", invalid="ignore"):
-            good = np.linalg.cond(CJ) <= _DAMPING_COND
+            # one massless damped node: cond = 1 for a finite non-zero damping (no SVD per design)
+            good = (np.isfinite(CJ[:, 0, 0]) & (CJ[:, 0, 0] != 0) if nJ == 1
+                    else np.linalg.cond(CJ) <= _DAMPING_COND)
         ok &= good
         CJ = np.where(good[:, None, None], CJ, np.eye(nJ))
-        X = np.linalg.solve(CJ, np.concatenate([_sub(C, J, I), _sub(K, J, I), _sub(K, J, J), K_u[:, J],
-                                                C_u[:, J]], axis=2))
+        rhs = np.concatenate([_sub(C, J, I), _sub(K, J, I), _sub(K, J, J), K_u[:, J], C_u[:, J]], axis=2)
+        # one node: the reciprocal times the rows, as LAPACK's solve computes it (bit for bit)
+        X = rhs * (1.0 / CJ) if nJ == 1 else np.linalg.solve(CJ, rhs)
     else:
         X = np.zeros((N, 0, 2 * nI + 2 * k))
     XC, XK, XKJ, XKu, XCu = np.split(X, np.cumsum([nI, nI, nJ, k]), axis=2)
@@ -254,7 +261,7 @@ def realize(part, M, K, C, K_u, C_u, C_q, C_v, C_a, D_u, D_v):
 def network_blocks(affine):
     """The symmetry blocks of a network vehicle and their affine parts and partitions.
 
-    The orthogonal ``Q`` of :func:`railride.analysis.affine._commutant_blocks`
+    The orthogonal ``Q`` of :func:`railride.analysis.batched.affine._commutant_blocks`
     on the affine parts of ``M``, ``K`` and ``C`` (no mass normalisation: M
     may be singular), so ``Q' M Q``, ``Q' K Q`` and ``Q' C Q`` are block
     diagonal for every design; each block's columns are re-based on its
@@ -321,7 +328,7 @@ def block_parts(evaluator):
 
     Inputs on the track columns, outputs the evaluator's; the order of the
     first seven is that of the residue engine's blocks
-    (:meth:`railride.analysis.batch.ResidueEvaluator._block_parts`).
+    (:meth:`railride.analysis.batched.residue.ResidueEvaluator._block_parts`).
     """
     m = evaluator.model
     blocks, Q = network_blocks(m)
@@ -363,20 +370,26 @@ def block_modes(evaluator, theta, b):
     -------
     tuple
         ``(index, lambda, R, |V|_F^2, |V^-1|_F^2, D, E, scale)`` as
-        :meth:`railride.analysis.batch.ResidueEvaluator._block_modes`.
+        :meth:`railride.analysis.batched.residue.ResidueEvaluator._block_modes`.
     """
     theta = np.asarray(theta, dtype=float)
     parts = evaluator._block_parts()[b]
-    K, C, Ku, Cu, Cq, Cv, Ca, M = (x0[None] + np.tensordot(theta, dx, axes=(1, 0)) for x0, dx in parts)
-    zero = np.zeros((theta.shape[0], Cq.shape[1], Ku.shape[2]))
+    n = theta.shape[0]
+    # a part no coefficient changes (M without a named inertance) is its base, broadcast
+    K, C, Ku, Cu, Cq, Cv, Ca, M = (x0[None] + np.tensordot(theta, dx, axes=(1, 0)) if np.any(dx)
+                                   else np.broadcast_to(x0, (n,) + x0.shape) for x0, dx in parts)
+    zero = np.zeros((n, Cq.shape[1], Ku.shape[2]))
     A, B, Cs, D, E, ok = realize(evaluator._partitions[b], M, K, C, Ku, Cu, Cq, Cv, Ca, zero, zero)
     lam, V = np.linalg.eig(A)
     Vi = inverse_each(V)
     with np.errstate(over="ignore", invalid="ignore"):
         nvi = np.einsum("gij,gij->g", Vi, Vi.conj()).real
     nvi = np.where(ok, nvi, np.inf)
-    VB = np.swapaxes(np.nan_to_num(Vi) @ B, 1, 2)                    # (N, k, m)
+    if not np.isfinite(nvi).all():                                   # a singular V: NaN rows
+        Vi = np.nan_to_num(Vi)
+    VB = np.swapaxes(Vi @ B, 1, 2)                                   # (N, k, m)
     CV = Cs @ V
     nv = np.full(theta.shape[0], float(A.shape[1]))
     return (np.arange(theta.shape[0]), lam, CV[:, :, None, :] * VB[:, None, :, :], nv, nvi, D, E,
             system_scale(A))
+
