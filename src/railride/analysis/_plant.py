@@ -5,7 +5,8 @@ minimal part, as the random-response and frequency-response functions use it.
 from __future__ import annotations
 import math
 from dataclasses import dataclass
-import control
+import sys
+
 import numpy as np
 from .._errors import ModelError, ParameterError, TrackError, WeightingError
 from .._lti import MARGINAL_RTOL, marginal_modes, modal_form, tf_realization
@@ -25,6 +26,15 @@ _CHUNK = 4096            # frequencies per batched solve
 #: Modal evaluation: ``1 / (s - lambda)`` of this many recent grids is kept.
 _PHI_CACHE = 8
 
+
+
+def _is_control(obj, kind: str) -> bool:
+    """True if ``obj`` is a python-control ``kind`` (``"StateSpace"``, ``"TransferFunction"``).
+
+    Without importing python-control: an object of its classes exists only
+    once it is imported (a sweep's worker needs no python-control)."""
+    control = sys.modules.get("control")
+    return control is not None and isinstance(obj, getattr(control, kind))
 
 
 # ================================================================ weightings
@@ -62,7 +72,7 @@ def _resolve_weighting(weighting) -> _Weighting | None:
         _weighting_tf(weighting)                      # validates the name (WeightingError)
         return _Weighting(weighting, *weighting_matrices(weighting),
                           response=lambda f, n=weighting: weighting_response(n, f))
-    if isinstance(weighting, control.TransferFunction):
+    if _is_control(weighting, "TransferFunction"):
         if weighting.ninputs != 1 or weighting.noutputs != 1:
             raise WeightingError("weighting: expected a SISO transfer function")
         if weighting.isdtime(strict=True):
@@ -72,7 +82,7 @@ def _resolve_weighting(weighting) -> _Weighting | None:
         return _Weighting(weighting.name or "custom", A, B, C, D,
                           response=lambda f: np.polyval(num, 1j * _TWO_PI * np.asarray(f, float))
                           / np.polyval(den, 1j * _TWO_PI * np.asarray(f, float)))
-    if isinstance(weighting, control.StateSpace):
+    if _is_control(weighting, "StateSpace"):
         if weighting.ninputs != 1 or weighting.noutputs != 1 or weighting.isdtime(strict=True):
             raise WeightingError("weighting: expected a SISO continuous-time system")
         A, B, C, D = (np.asarray(m, float) for m in (weighting.A, weighting.B, weighting.C, weighting.D))
@@ -172,7 +182,7 @@ class _Plant:
     """
 
     def __init__(self, system, output, params=None, shared=None):
-        if isinstance(system, control.StateSpace):
+        if _is_control(system, "StateSpace"):
             self.kind = "statespace"
             if system.isdtime(strict=True):
                 raise ModelError("system: expected a continuous-time StateSpace")
@@ -247,9 +257,8 @@ class _Plant:
     def branch(self):
         """(A, Bu, Bud, C, Du, Dud): y = C x + Du u + Dud u', x' = A x + Bu u + Bud u'."""
         if self.kind == "model":
-            ss = self.system.statespace(inputs=list(self.track_inputs), outputs=[self.output],
-                                        input_form="velocity")
-            A, B, C, D = (np.asarray(m, float) for m in (ss.A, ss.B, ss.C, ss.D))
+            A, B, C, D = (np.asarray(m, float) for m in self.system.state_matrices(
+                inputs=list(self.track_inputs), outputs=[self.output], input_form="velocity")[:4])
             n = A.shape[0] - len(self.track_inputs)
             return A[:n, :n], A[:n, n:], B[:n], C[:, :n], C[0, n:], D[0]
         s = self.system

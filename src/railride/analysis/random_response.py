@@ -40,7 +40,6 @@ index* on the unweighted body pitch acceleration; the results name it so
 from __future__ import annotations
 import math
 from dataclasses import dataclass
-import control
 import numpy as np
 import scipy.linalg as sla
 from .._defaults import default_frequency_grid
@@ -51,7 +50,7 @@ from ..comfort.indices import ride_index
 from ..comfort.naming import comfort_indices, index_key
 from ..track.spectra import load_track, speed_ms
 from ._spectral import RIPPLE_TOL, integrate_psd, integration_grid, power_law_tail, psd_variance, resolved_spectrum, ripple_band
-from ._plant import _Plant, _Responses, _TWO_PI, _check_modes, _resolve_weighting
+from ._plant import _Plant, _Responses, _TWO_PI, _check_modes, _is_control, _resolve_weighting
 from .._lti import minimal_realization, series
 from .._validate import complex_array, real_array
 
@@ -374,6 +373,8 @@ def _pade_variance(plant, spec, speed_kmh, wt, order) -> float:
 
     N = Ax.shape[0]
     mats = [(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)))]
+    import control
+
     num, den = control.pade(1.0, int(order))       # in normalised time s' = s tau
     Ap, Bp, Cp, Dp = ss.tf2ss(num, den)
     _, (sc, _) = sla.matrix_balance(Ap, permute=False, separate=True)   # companion form is badly scaled
@@ -483,7 +484,7 @@ class TrackResponse:
         self.spec = load_track(track)
         speed_ms(speed_kmh)
         self.system, self.speed_kmh, self.params = system, speed_kmh, params
-        self.shared = _Responses(system) if isinstance(system, control.StateSpace) else None
+        self.shared = _Responses(system) if _is_control(system, "StateSpace") else None
         self._weightings = {}
 
     def __call__(self, output, weighting=None, method: str = "frequency") -> float:

@@ -147,6 +147,19 @@ class LinearModel(Protocol):
             Wheel displacements, or wheel velocities with one integrator each.
         """
 
+    def state_matrices(self, inputs=None, outputs=None, input_form: str = "displacement"):
+        """The matrices and signal names of :meth:`statespace`, without python-control.
+
+        Parameters
+        ----------
+        inputs : sequence of str, optional
+            Inputs to keep (default all).
+        outputs : sequence of str, optional
+            Outputs (default every proper one).
+        input_form : {"displacement", "velocity"}
+            Wheel displacements, or wheel velocities with one integrator each.
+        """
+
     def frequency_response(self, frequency_hz, inputs=None, outputs=None):
         """Exact frequency response by a direct solve at each frequency.
 

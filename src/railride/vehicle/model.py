@@ -631,7 +631,31 @@ class HalfVehicle:
         return descriptor_realization(self.M, self.C, self.K, self.K_u[:, jidx], self.C_u[:, jidx],
                                       Cq, Cv, Ca, Du, Dv, self.dofs)
 
-    def _ss_matrices(self, inputs=None, outputs=None, input_form="displacement"):
+    def state_matrices(self, inputs=None, outputs=None, input_form: str = "displacement"):
+        """The matrices and signal names of :meth:`statespace`, without python-control.
+
+        Parameters
+        ----------
+        inputs : sequence of str, optional
+            Wheel inputs to keep (default all eight). [m]
+        outputs : sequence of str, optional
+            Outputs (default: every output that is proper for the chosen
+            inputs and form).
+        input_form : {"displacement", "velocity"}
+            As in :meth:`statespace`.
+
+        Returns
+        -------
+        A, B, C, D : numpy.ndarray
+            ``x' = A x + B u``, ``y = C x + D u``. [SI]
+        states, inputs, outputs : list of str
+            Their names (outputs as given, not python-control's labels).
+
+        Raises
+        ------
+        ImproperOutputError
+            An output improper from wheel displacements (``input_form="displacement"``).
+        """
         jidx = self._input_indices(inputs)
         in_names = [WHEEL_INPUTS[j] for j in jidx]
         if outputs is None:
@@ -713,7 +737,7 @@ class HalfVehicle:
         """
         import control
 
-        A, B, C, D, states, ins, outs = self._ss_matrices(inputs, outputs, input_form)
+        A, B, C, D, states, ins, outs = self.state_matrices(inputs, outputs, input_form)
         outs = [signal_name(o) for o in outs]
         return control.ss(A, B, C, D, states=states, inputs=ins, outputs=outs,
                           name=f"half_vehicle_{self.formulation}")
