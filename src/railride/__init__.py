@@ -37,7 +37,7 @@ Progress of long runs (what every ``progress=`` parameter takes)
 
 Errors (each subclasses a builtin)
     RailrideError, ParameterError, ArgumentTypeError, ModelError, ImproperOutputError, SignalError,
-    WeightingError, TrackError, OptimizationError, ControllerError, ResultKeyError
+    WeightingError, TrackError, OptimizationError, ControllerError, ResultKeyError, ReportError
 """
 
 from ._lazy import attach as _attach
@@ -46,7 +46,7 @@ from ._version import __version__
 #: Public names and the module that defines each (imported on first use).
 _EXPORTS = {
     "_progress": ['Progress'],
-    "_errors": ['ArgumentTypeError', 'ControllerError', 'ImproperOutputError', 'ModelError', 'OptimizationError', 'ParameterError', 'RailrideError', 'ResultKeyError', 'SignalError', 'TrackError', 'WeightingError'],
+    "_errors": ['ArgumentTypeError', 'ControllerError', 'ImproperOutputError', 'ModelError', 'OptimizationError', 'ParameterError', 'RailrideError', 'ReportError', 'ResultKeyError', 'SignalError', 'TrackError', 'WeightingError'],
     "vehicle.parameters": ['PARAMETER_SETS', 'TABLE2', 'VehicleParameters'],
     "vehicle.suspension": ['DOFS', 'TRACK_INPUTS', 'WHEEL_INPUTS', 'elements'],
     "vehicle.model": ['FLOOR_POINTS', 'FORMULATIONS', 'FrequencyResponse', 'HalfVehicle'],

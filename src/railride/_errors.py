@@ -18,6 +18,7 @@ __all__ = [
     "ControllerError",
     "ArgumentTypeError",
     "ResultKeyError",
+    "ReportError",
 ]
 
 
@@ -66,3 +67,7 @@ class ResultKeyError(RailrideError, KeyError):
 
     def __str__(self):                  # the message itself, not KeyError's quoted repr
         return str(self.args[0]) if self.args else ""
+
+
+class ReportError(RailrideError, RuntimeError):
+    """A report could not be typeset (also a :class:`RuntimeError`): the Typst compiler refused its source."""

@@ -169,8 +169,13 @@ def test_a_failed_compile_leaves_no_file(tmp_path):
     doc = Document("broken")
     doc.add("#unknown-function()")
     out = tmp_path / "x.pdf"
-    with pytest.raises(RuntimeError):
+    with pytest.raises(RuntimeError) as info:
         write_pdf(doc, out, "footer")
+    from railride import RailrideError
+
+    assert isinstance(info.value, RailrideError)          # the CLI's one line and exit 2, no traceback
+    msg = str(info.value)
+    assert "\n" not in msg and "x.pdf" in msg and "Typst" in msg
     assert list(tmp_path.iterdir()) == []
 
 

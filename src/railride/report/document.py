@@ -425,10 +425,16 @@ def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
     -------
     int
         Number of pages.
+
+    Raises
+    ------
+    ReportError
+        The Typst compiler refused the source (``out_path`` is left as it was).
     """
     import typst
 
     from .._atomic import atomic_path
+    from .._errors import ReportError
     from .._validate import instance_of, path_like, text
 
     instance_of("doc", doc, Document, "a Document")
@@ -443,7 +449,12 @@ def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
         (tmp / "report.typ").write_text(source, encoding="utf-8")
         for name, data in doc.rendered_figures():
             (tmp / name).write_bytes(data)
-        pdf = typst.compile(str(tmp / "report.typ"), root=str(tmp), ignore_system_fonts=True)
+        try:
+            pdf = typst.compile(str(tmp / "report.typ"), root=str(tmp), ignore_system_fonts=True)
+        except typst.TypstError as exc:     # a bug of the writer, never the user's text (escaped)
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise ReportError(f"out {str(out_path)!r}: the Typst compiler refused the report's source "
+                              f"({first}); expected a valid document (please report this)") from None
         with atomic_path(out_path, "out", suffix=".pdf.tmp") as t:
             Path(t).write_bytes(pdf)
         if source_dir is not None:
