@@ -17,6 +17,6 @@ from railride.cli import main
 if __name__ == "__main__":
     out = Path(__file__).resolve().parent.parent / "reports" / "figures"
     argv = sys.argv[1:]
-    if "--figures" not in argv:
-        argv += ["--figures", str(out)]
+    if "--out" not in argv:
+        argv += ["--out", str(out)]
     sys.exit(main(["reproduce", *argv]))

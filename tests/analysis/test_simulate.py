@@ -130,12 +130,12 @@ def test_track_input_simulation_rms_near_frequency_domain():
 
 def test_cli_simulate_track(tmp_path, capsys):
     out = tmp_path / "tr.csv"
-    rc = main(["simulate", "--input", "track", "--track", "erri-low", "--speed", "80", "--duration", "10",
+    rc = main(["simulate", "--case", "track", "--track", "erri-low", "--speed", "80", "--duration", "10",
                "--fs", "100", "--csv", str(out), "--json"])
     import json
 
     d = json.loads(capsys.readouterr().out)
     assert rc == 0 and d["input"] == "track" and d["speed_kmh"] == 80 and out.exists()
-    rc = main(["simulate", "--input", "track", "--track", "nope", "--csv", str(tmp_path / "x.csv")])
+    rc = main(["simulate", "--case", "track", "--track", "nope", "--csv", str(tmp_path / "x.csv")])
     err = capsys.readouterr().err
     assert rc == 2 and "nope" in err and not (tmp_path / "x.csv").exists()

@@ -1,7 +1,8 @@
 """One command-line grammar: --out, --wheel, --frequency, --case, --speeds, --weighting none.
 
-Each new name and its deprecated alias must reach the same option; the
-aliases are stated in the help; messages name the user's options.
+Each option has one spelling: the names they replaced (railride has no
+release, so it keeps no aliases) and prefixes of an option are refused like
+any unknown option; messages name the user's options.
 """
 
 from __future__ import annotations
@@ -12,39 +13,42 @@ import pytest
 
 from railride.cli import build_parser, main
 
-# (command argv prefix, new flag, alias, value, dest)
-ALIASES = [
+# (command argv prefix, the option's name, a replaced name or a prefix, value, dest)
+OPTIONS = [
     (["bode", "--output", "theta_c_ddot"], "--wheel", "--input", "z_w3", "input"),
     (["simulate", "--csv", "a.csv"], "--out", "--plot", "fig.png", "plot"),
     (["simulate", "--csv", "a.csv"], "--case", "--input", "track", "input"),
     (["reproduce"], "--out", "--figures", "figs", "figures"),
     (["model"], "--out", "--save", "v.toml", "save"),
+    (["weighting", "Wk"], "--frequency", "--freq", "1", "frequency_hz"),     # also a prefix
+    (["bode", "--output", "theta_c_ddot"], "--wheel", "--whe", "z_w3", "input"),   # a prefix
 ]
 
 
-@pytest.mark.parametrize("prefix,new,old,value,dest", ALIASES)
-def test_new_name_and_alias_reach_one_option(prefix, new, old, value, dest):
-    parser = build_parser()
-    a = parser.parse_args([*prefix, new, value])
-    b = parser.parse_args([*prefix, old, value])
-    assert getattr(a, dest) == getattr(b, dest) == value
+@pytest.mark.parametrize("prefix,new,old,value,dest", OPTIONS)
+def test_the_option_name_is_read(prefix, new, old, value, dest):
+    got = getattr(build_parser().parse_args([*prefix, new, value]), dest)
+    assert got == ([1.0] if dest == "frequency_hz" else value)
 
 
-def test_weighting_frequency_and_freq():
-    parser = build_parser()
-    assert parser.parse_args(["weighting", "Wk", "--frequency", "1", "2"]).frequency_hz == [1.0, 2.0]
-    assert parser.parse_args(["weighting", "Wk", "--freq", "1", "2"]).frequency_hz == [1.0, 2.0]
+@pytest.mark.parametrize("prefix,new,old,value,dest", OPTIONS)
+def test_another_spelling_is_refused(capsys, prefix, new, old, value, dest):
+    with pytest.raises(SystemExit) as e:
+        main([*prefix, old, value])
+    err = capsys.readouterr().err
+    assert e.value.code == 2
+    assert err.strip().splitlines() == [f"railride: error: unrecognized arguments: {old} {value}"]
 
 
-@pytest.mark.parametrize("command,new,old", [
-    ("bode", "--wheel", "--input"), ("simulate", "--out", "--plot"), ("simulate", "--case", "--input"),
-    ("reproduce", "--out", "--figures"), ("model", "--out", "--save"), ("weighting", "--frequency", "--freq"),
+@pytest.mark.parametrize("command,old", [
+    ("bode", "--input"), ("simulate", "--plot"), ("simulate", "--input"),
+    ("reproduce", "--figures"), ("model", "--save"), ("weighting", "--freq "),
 ])
-def test_alias_documented_in_help(capsys, command, new, old):
+def test_help_names_no_other_spelling(capsys, command, old):
     with pytest.raises(SystemExit):
         main([command, "--help"])
-    text = " ".join(capsys.readouterr().out.split())
-    assert f"{old}: deprecated alias of {new}" in text
+    text = " ".join(capsys.readouterr().out.split()) + " "
+    assert old not in text and "deprecated" not in text and "alias" not in text
 
 
 @pytest.mark.parametrize("argv,dest", [
@@ -96,8 +100,8 @@ def test_simulate_out_writes_the_figure(capsys, tmp_path):
 
 @pytest.mark.parametrize("argv,flag", [
     (["simulate", "--csv", "{tmp}/a.csv", "--out", "{tmp}/a.txt"], "--out"),
-    (["simulate", "--csv", "{tmp}/a.csv", "--plot", "{tmp}/nodir/a.png"], "--out"),
-    (["model", "--save", "{tmp}/nodir/v.toml"], "--out"),
+    (["simulate", "--csv", "{tmp}/a.csv", "--out", "{tmp}/nodir/a.png"], "--out"),
+    (["model", "--out", "{tmp}/nodir/v.toml"], "--out"),
     (["bode", "--output", "theta_c_ddot", "--wheel", "bogus"], "--wheel"),
 ])
 def test_messages_name_the_users_flag(capsys, tmp_path, argv, flag):
@@ -108,5 +112,5 @@ def test_messages_name_the_users_flag(capsys, tmp_path, argv, flag):
         rc = e.code
     err = capsys.readouterr().err
     assert rc == 2 and flag in err and len(err.strip().splitlines()) == 1
-    assert ".tmp" not in err and "plot" not in err.replace("--plot", "")
+    assert ".tmp" not in err and "plot" not in err and "save" not in err
     assert not list(tmp_path.glob("a.*"))                # no partial file

@@ -97,7 +97,7 @@ class _nullctx:
 
 def test_model_save_vehicle_roundtrip(capsys, tmp_path):
     out = tmp_path / "scaled.toml"
-    rc = main(["model", "--primary", "1.2", "--save", str(out), "--json"])
+    rc = main(["model", "--primary", "1.2", "--out", str(out), "--json"])
     capsys.readouterr()
     from railride.vehicle.parameters import VehicleParameters
 

@@ -50,16 +50,16 @@ def test_weighting_json_default_bands(capsys):
 
 
 def test_weighting_given_frequencies_and_table(capsys):
-    rc, out, _ = _run(capsys, ["weighting", "sperling-vertical", "--freq", "5", "--json"])
+    rc, out, _ = _run(capsys, ["weighting", "sperling-vertical", "--frequency", "5", "--json"])
     d = json.loads(out)
     assert d["magnitude"][0] == pytest.approx(abs(weighting_response("sperling-vertical", [5.0])[0]))
-    rc, out, _ = _run(capsys, ["weighting", "Wd", "--freq", "1", "2"])
+    rc, out, _ = _run(capsys, ["weighting", "Wd", "--frequency", "1", "2"])
     assert rc == 0 and "frequency_hz" in out and len(out.strip().splitlines()) == 4
 
 
 @pytest.mark.parametrize("argv,match", [
     (["weighting", "Wz"], "expected one of Wk"),
-    (["weighting", "Wk", "--freq", "-1"], "--freq"),
+    (["weighting", "Wk", "--frequency", "-1"], "--frequency"),
 ])
 def test_weighting_errors(capsys, argv, match):
     rc, out, err = _run(capsys, argv)

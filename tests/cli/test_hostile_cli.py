@@ -64,12 +64,12 @@ def files(tmp_path):
 CASES = [
     # (argv with {placeholders}, needle in stderr)
     (["reproduce", "--amplitude", "inf"], "--amplitude: expected a finite number"),
-    (["simulate", "--input", "track", "--seed", "-1", "--csv", "{dir}/o.csv"], "--seed: expected a seed >= 0"),
+    (["simulate", "--case", "track", "--seed", "-1", "--csv", "{dir}/o.csv"], "--seed: expected a seed >= 0"),
     (["simulate", "--csv", "{dir}/o.csv", "--fs", "nan"], "--fs: expected a finite number"),
     (["simulate", "--csv", "{dir}/o.csv", "--duration", "1e9"], "at most 2000000"),
-    (["simulate", "--csv", "{dir}", "--plot", "{old.png}"], "is a directory"),
-    (["simulate", "--csv", "{dir}/same.png", "--plot", "{dir}/same.png"], "the same file"),
-    (["simulate", "--csv", "{dir}/o.csv", "--input", "track", "--duration", "1"], "--duration"),
+    (["simulate", "--csv", "{dir}", "--out", "{old.png}"], "is a directory"),
+    (["simulate", "--csv", "{dir}/same.png", "--out", "{dir}/same.png"], "the same file"),
+    (["simulate", "--csv", "{dir}/o.csv", "--case", "track", "--duration", "1"], "--duration"),
     (["sweep", "--primary", "0:2:100000", "--secondary", "0:2:100000"], "at most 4000000"),
     (["ride", "--track", "erri-low", "--output", "theta_c_ddot", "--speeds", "1:1000:10000000000"],
      "--speeds: 10000000000 values requested; at most 1000000"),
@@ -89,11 +89,11 @@ CASES = [
     (["evaluate", "{latin.csv}"], "not UTF-8 text"),
     (["evaluate", "{under.csv}"], "'1_000' is not a number"),
     (["evaluate", "{long.csv}"], "(100001 characters)"),
-    (["weighting", "Wk", "--freq", "1e160"], "--freq"),
+    (["weighting", "Wk", "--frequency", "1e160"], "--frequency"),
     (["psd", "--track", "erri-low", "--output", "theta_c_ddot", "--speed", "100", "--psd-unit", "parsecs"],
      "--psd-unit: applies to a CSV table only"),
-    (["model", "--save", "{adir.png}"], "--out"),          # --save: deprecated alias of --out
-    (["model", "--save", "/no/such/dir/v.toml"], "does not exist"),
+    (["model", "--out", "{adir.png}"], "--out"),
+    (["model", "--out", "/no/such/dir/v.toml"], "does not exist"),
     (["report", "--out", "/no/such/dir/r.pdf"], "does not exist"),
     (["ride", "--track", "erri-low", "--output", "theta_c_ddot", "--speed", "0"], "--speed"),
     # a sample count beyond the limit is written in 3 digits, not as a 300-digit integer
@@ -176,7 +176,7 @@ def test_reproduce_figures_are_committed_together(capsys, tmp_path):
     d.mkdir()
     (d / "sine_theta_c_ddot.png").mkdir()                   # one target is a directory
     (d / "sine_z_c_ddot.png").write_bytes(b"old")
-    rc, out, err = _run(capsys, ["reproduce", "--figures", str(d)])
+    rc, out, err = _run(capsys, ["reproduce", "--out", str(d)])
     assert rc == 2 and "sine_theta_c_ddot.png" in err and err.count("\n") == 1
     assert (d / "sine_z_c_ddot.png").read_bytes() == b"old"
     assert sorted(p.name for p in d.iterdir()) == ["sine_theta_c_ddot.png", "sine_z_c_ddot.png"]
@@ -206,7 +206,7 @@ def test_sigint_during_imports_is_one_line_exit_130(tmp_path):
 def test_signal_while_writing_leaves_no_temporary(tmp_path, sig):
     out_dir = tmp_path / "out"
     out_dir.mkdir()
-    p = _child(["simulate", "--csv", str(out_dir / "s.csv"), "--plot", str(out_dir / "s.png"),
+    p = _child(["simulate", "--csv", str(out_dir / "s.csv"), "--out", str(out_dir / "s.png"),
                 "--duration", "1900", "--fs", "1000"], tmp_path)
     assert p.stderr.readline() == "ready\n"
     deadline = time.time() + 120

@@ -43,7 +43,7 @@ def test_sigint_during_the_commit_is_held_until_every_output_is_renamed(tmp_path
         real_replace(src, dst)
 
     monkeypatch.setattr(atomic.os, "replace", replace_then_interrupt)
-    rc = main(["simulate", "--duration", "1", "--csv", str(csv), "--plot", str(png)])
+    rc = main(["simulate", "--duration", "1", "--csv", str(csv), "--out", str(png)])
     err = capsys.readouterr().err
     assert rc == 130, err
     assert len(calls) == 2                          # both renames ran: the targets are never half new
@@ -76,7 +76,7 @@ def test_sigint_taken_by_another_thread_is_held_too(tmp_path, capsys, monkeypatc
 
     monkeypatch.setattr(atomic.os, "replace", replace_then_interrupt)
     try:
-        rc = main(["simulate", "--duration", "1", "--csv", str(csv), "--plot", str(png)])
+        rc = main(["simulate", "--duration", "1", "--csv", str(csv), "--out", str(png)])
     finally:
         stop.set()
     err = capsys.readouterr().err

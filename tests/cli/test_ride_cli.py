@@ -115,14 +115,14 @@ def test_psd_designs_and_speeds(capsys, tmp_path):
 
 def test_bode_png_json_and_track_input(capsys, tmp_path):
     png = tmp_path / "bode.png"
-    rc, out, err = run(capsys, "bode", "--input", "z_w1", "--output", "theta_c_ddot", "--compare",
+    rc, out, err = run(capsys, "bode", "--wheel", "z_w1", "--output", "theta_c_ddot", "--compare",
                        "primary=0,secondary=0", "primary=1,secondary=1", "--out", str(png))
     assert rc == 0 and png.read_bytes()[:4] == b"\x89PNG" and "modes" in out
-    rc, out, _ = run(capsys, "bode", "--input", "track", "--speed", "120", "--output", "z_front_ddot",
+    rc, out, _ = run(capsys, "bode", "--wheel", "track", "--speed", "120", "--output", "z_front_ddot",
                      "--points", "20", "--json")
     d = json.loads(out)
     assert rc == 0 and d["speed_kmh"] == 120.0 and len(d["designs"][0]["magnitude"]) == 20
-    rc, _, err = run(capsys, "bode", "--input", "track", "--output", "z_c")
+    rc, _, err = run(capsys, "bode", "--wheel", "track", "--output", "z_c")
     assert rc == 2 and "--speed" in err
-    rc, _, err = run(capsys, "bode", "--input", "z_w9", "--output", "z_c")
+    rc, _, err = run(capsys, "bode", "--wheel", "z_w9", "--output", "z_c")
     assert rc == 2 and "z_w9" in err

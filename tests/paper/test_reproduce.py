@@ -108,7 +108,7 @@ def test_cli_reproduce_json_paper_formulation(capsys):
 
 @pytest.mark.slow
 def test_cli_reproduce_figures(tmp_path, capsys):
-    rc = main(["reproduce", "--duration", "3", "--fs", "100", "--figures", str(tmp_path), "--json"])
+    rc = main(["reproduce", "--duration", "3", "--fs", "100", "--out", str(tmp_path), "--json"])
     d = json.loads(capsys.readouterr().out)
     assert rc == 0 and len(d["figures_written"]) == 10
     assert all((tmp_path / p.split("/")[-1]).stat().st_size > 1000 for p in d["figures_written"])

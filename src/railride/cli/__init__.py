@@ -22,6 +22,12 @@ __all__ = ["main", "build_parser"]
 
 
 class _Parser(argparse.ArgumentParser):
+    """Every option has one spelling: no prefix of it is accepted (``--freq`` is no ``--frequency``)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
     def error(self, message):  # one line, exit 2, no usage dump
         self.exit(2, f"{self.prog}: error: {message}\n")
 
@@ -54,7 +60,7 @@ def _flag_names(parser, command) -> dict[str, str]:
     out = {}
     for a in (p._actions if p is not None else ()):
         if a.option_strings and a.dest != "help":
-            # the first long spelling: the option's name; later ones are deprecated aliases
+            # the long spelling (an option has one), else its short one
             flag = next((o for o in a.option_strings if o.startswith("--")), max(a.option_strings, key=len))
             out[a.dest] = flag
             out.setdefault(flag.lstrip("-").replace("-", "_"), flag)

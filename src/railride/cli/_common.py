@@ -36,7 +36,7 @@ __all__ = [
     "weights_from_args", "parameter_set_from_args", "emit_json", "to_jsonable", "Progress", "atomic_output",
     "parse_range", "parse_float", "check_output_path", "check_figure_path", "FIGURE_FORMATS",
     "add_frequency_grid_options", "frequency_grid_from_args", "atomic_outputs", "parse_count", "parse_seed",
-    "check_grid_cells", "base_vehicle_from_args", "parse_weighting", "parse_speeds", "provenance", "alias_help",
+    "check_grid_cells", "base_vehicle_from_args", "parse_weighting", "parse_speeds", "provenance",
     "add_track_options", "track_from_args", "add_design_options", "parse_design", "designs_from_args",
     "speeds_from_args", "track_and_speeds_from_args", "add_response_options", "figure_from_args",
     "write_figure", "add_case_options", "case_from_args", "add_executor_options", "executor_from_args",
@@ -156,11 +156,6 @@ def parse_speeds(text: str) -> str:
     except ParameterError as exc:
         raise _ArgumentError(str(exc).removeprefix("--speeds: ")) from None
     return ",".join(repr(float(v)) for v in values)
-
-
-def alias_help(new: str, *old: str) -> str:
-    """Help fragment naming the deprecated aliases of option ``new``."""
-    return "; " + ", ".join(old) + f": deprecated alias{'es' if len(old) > 1 else ''} of {new}"
 
 
 def parse_count(text: str) -> int:

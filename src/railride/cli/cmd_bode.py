@@ -11,7 +11,7 @@ __all__ = ["register", "run"]
 
 def register(sub):
     from ._choices import WHEEL_INPUTS
-    from ._common import alias_help, parse_weighting
+    from ._common import parse_weighting
 
     p = sub.add_parser(
         "bode", help="magnitude and phase from a wheel input (or the coherent track) to an output",
@@ -19,10 +19,9 @@ def register(sub):
             four-wheel track input at --speed (sum_i H_i exp(-j w tau_i)), to an output; several designs
             (--compare) on one figure; the modes are marked at their undamped natural frequencies
             (dotted) and damped frequencies (ticks).""")
-    p.add_argument("--wheel", "--input", dest="input", default="z_w1", metavar="I",
+    p.add_argument("--wheel", dest="input", default="z_w1", metavar="I",
                    choices=(*WHEEL_INPUTS, "track"),
-                   help="excited wheel z_w1..z_w4, x_w1..x_w4, or 'track' (default z_w1)"
-                        + alias_help("--wheel", "--input"))
+                   help="excited wheel z_w1..z_w4, x_w1..x_w4, or 'track' (default z_w1)")
     p.add_argument("--output", required=True, metavar="O", help="model output, e.g. theta_c_ddot")
     p.add_argument("--speed", type=parse_float, metavar="KMH", help="speed for --wheel track [km/h]")
     p.add_argument("--weighting", metavar="W", type=parse_weighting,

@@ -4,14 +4,12 @@ from ._common import add_json_option, add_vehicle_options, emit_json, model_from
 
 
 def register(sub):
-    from ._common import alias_help
-
     p = sub.add_parser("model", help="print the mass, damping, stiffness and input matrices",
                        description="Print M, C, K (9x9) and the input matrices K_u, C_u (9x8) of "
                                    "M q'' + C q' + K q = K_u u + C_u u', SI units.")
     add_vehicle_options(p)
-    p.add_argument("--out", "--save", dest="save", metavar="FILE.toml",
-                   help="also write the vehicle (weights applied) as a TOML file" + alias_help("--out", "--save"))
+    p.add_argument("--out", dest="save", metavar="FILE.toml",
+                   help="also write the vehicle (weights applied) as a TOML file")
     add_json_option(p)
     p.set_defaults(func=run)
 

@@ -6,8 +6,6 @@ from ._common import (Progress, add_json_option, add_vehicle_options, emit_json,
 
 
 def register(sub):
-    from ._common import alias_help
-
     p = sub.add_parser("reproduce", help="reproduce Tables 4 and 5 and the figure values of the paper",
                        description="The paper's sine experiment (0.01 m on z_w1): Table 4, Table 5 and the "
                                    "amplitudes quoted for Figures 5-12, each beside the paper's value.")
@@ -19,8 +17,8 @@ def register(sub):
     p.add_argument("--duration", dest="duration_s", type=parse_float, default=20.0, metavar="S",
                    help="simulated time for the from-rest maxima [s]")
     p.add_argument("--fs", dest="fs_hz", type=parse_float, default=500.0, metavar="HZ")
-    p.add_argument("--out", "--figures", dest="figures", metavar="DIR",
-                   help="also write the time-history figures to directory DIR" + alias_help("--out", "--figures"))
+    p.add_argument("--out", dest="figures", metavar="DIR",
+                   help="also write the time-history figures to directory DIR")
     add_json_option(p)
     p.set_defaults(func=run)
 

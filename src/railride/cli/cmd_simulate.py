@@ -9,15 +9,13 @@ _NOT_REQUESTED = False
 
 
 def register(sub):
-    from ._common import alias_help
-
     p = sub.add_parser("simulate", help="time response from rest of every acceleration to a wheel input",
                        description="Simulate the half-vehicle from rest (exact discretization, first-order hold, "
                                    "wheel-velocity input form) and write t [s] and one column per acceleration "
                                    "output to a CSV.")
-    p.add_argument("--case", "--input", dest="input", choices=["sine", "track"], default="sine",
+    p.add_argument("--case", dest="input", choices=["sine", "track"], default="sine",
                    help="excitation: 'sine' on one wheel (default), or 'track': a random profile of --track at "
-                        "--speed under all four wheels, faded in over 2 s" + alias_help("--case", "--input"))
+                        "--speed under all four wheels, faded in over 2 s")
     p.add_argument("--track", default="erri-low", help="track spectrum for --case track (default erri-low)")
     p.add_argument("--speed", dest="speed_kmh", type=parse_float, default=120.0, metavar="KMH",
                    help="speed for --case track [km/h] (default 120)")
@@ -31,8 +29,8 @@ def register(sub):
     p.add_argument("--fs", dest="fs_hz", type=parse_float, default=1000.0, metavar="HZ",
                    help="sampling rate [Hz] (default 1000; at least 20 times the sine frequency)")
     p.add_argument("--csv", required=True, metavar="OUT.csv", help="output CSV (data, not a figure)")
-    p.add_argument("--out", "--plot", dest="plot", metavar="FIG.png",
-                   help="also plot the accelerations (png, pdf or svg)" + alias_help("--out", "--plot"))
+    p.add_argument("--out", dest="plot", metavar="FIG.png",
+                   help="also plot the accelerations (png, pdf or svg)")
     p.add_argument("--weighting", metavar="W", type=parse_weighting, default=_NOT_REQUESTED,
                    help="also evaluate every translational car-body and floor acceleration as a record: weighted RMS, VDV, MTVV, "
                         "peak, crest factor, Sperling W_z, ISO 2631-1 checks (e.g. Wb, Wk, sperling-vertical; "

@@ -15,8 +15,6 @@ FREQ_RANGE_HZ = (1e-9, 1e9)
 
 
 def register(subparsers) -> None:
-    from ._common import alias_help
-
     p = subparsers.add_parser(
         "weighting",
         help="magnitude and phase of a frequency weighting (ISO 2631-1/8041, EN 12299, Sperling)",
@@ -24,9 +22,8 @@ def register(subparsers) -> None:
                     f"Names: {', '.join(WEIGHTING_PARAMETERS)}. Default frequencies: the nominal "
                     "one-third-octave bands 0.1-400 Hz.")
     p.add_argument("name", metavar="NAME", help="weighting name")
-    p.add_argument("--frequency", "--freq", metavar="F", nargs="+", type=parse_float, dest="frequency_hz",
-                   help="frequencies in Hz (default: one-third-octave bands 0.1-400 Hz)"
-                        + alias_help("--frequency", "--freq"))
+    p.add_argument("--frequency", metavar="F", nargs="+", type=parse_float, dest="frequency_hz",
+                   help="frequencies in Hz (default: one-third-octave bands 0.1-400 Hz)")
     add_json_option(p)
     p.set_defaults(func=handler)
 
