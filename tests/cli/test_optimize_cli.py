@@ -23,8 +23,12 @@ def test_sweep_json_equals_library(capsys):
     d = _json(capsys, ["sweep", "--primary", "0:3:4", "--secondary", "0,1,2", "--json"])
     ref = sweep(np.linspace(0, 3, 4), [0.0, 1.0, 2.0])
     np.testing.assert_allclose(d["rms"], ref.rms, rtol=1e-15)
-    assert {k: d["optimum"][k] for k in ref.optimum} == pytest.approx(ref.optimum)
-    assert d["optimum"]["paper_pitch_index"] == d["optimum"]["ride_index"]     # deprecated alias
+    lib = dict(ref.optimum)
+    lib["paper_pitch_index"] = lib.pop("ride_index")        # the library's attribute name -> the index's key
+    assert d["optimum"] == pytest.approx(lib)
+    # Eq. (1) by hand on the optimum's RMS, under the index's one key
+    assert d["optimum"]["paper_pitch_index"] == pytest.approx(4.42 * d["optimum"]["rms"] ** 0.3, rel=1e-12)
+    assert "ride_index" not in d and "ride_index" not in d["optimum"]
     assert d["case"] == "sine" and d["frequency_hz"] == 1.0 and d["amplitude"] == 0.01
 
 
@@ -57,12 +61,12 @@ def test_sweep_bad_input_exit_2(argv, match, capsys):
 def test_optimize_json_keys(capsys):
     d = _json(capsys, ["optimize", "--grid", "11", "--json", *FAST])
     assert set(d["optimum"]) == {"primary", "secondary"}
-    for key in ("ride_index", "objective", "evaluations", "baseline", "grid_check", "feasible"):
+    for key in ("paper_pitch_index", "objective", "evaluations", "baseline", "grid_check", "feasible"):
         assert key in d
-    assert set(d["baseline"]) == {"as_given", "table2", "no_longitudinal"}
-    assert d["baseline"]["table2"] == d["baseline"]["as_given"]          # deprecated duplicate
+    assert "ride_index" not in json.dumps(d)                             # one key per value
+    assert set(d["baseline"]) == {"as_given", "no_longitudinal"}
     assert d["grid_check"]["points"] == 121 and d["grid_check"]["no_worse"] is True
-    assert d["ride_index"] <= d["grid_check"]["ride_index"] + 1e-6
+    assert d["paper_pitch_index"] <= d["grid_check"]["paper_pitch_index"] + 1e-6
     assert d["objective"]["name"] == "pitch" and d["objective"]["unit"] == "rad/s^2"
 
 

@@ -51,7 +51,7 @@ def test_ride_sweep_table_plot_and_json(capsys, tmp_path):
     assert rc == 0
     d = json.loads(out)
     assert d["speed_kmh"] == pytest.approx([40, 126.6667, 213.3333, 300], rel=1e-5)
-    assert len(d["rms"]) == len(d["ride_index"]) == 4
+    assert len(d["rms"]) == len(d["paper_pitch_index"]) == 4
     assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
     rc, out, _ = run(capsys, "ride", "--track", "erri-low", "--speeds", "60,120", "--output", "theta_c_ddot")
     assert rc == 0 and "paper pitch index" in out and len(out.strip().splitlines()) == 4

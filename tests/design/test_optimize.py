@@ -86,10 +86,10 @@ def test_infeasible_constraint_is_reported_not_raised():
 def test_baselines_equal_sweep_values():
     res = optimize_dampers(objective="pitch", popsize=5, maxiter=3, grid_points=0)
     s = sweep([0.0, 1.0], [0.0, 1.0])
-    assert res.baseline["table2"]["ride_index"] == pytest.approx(s.ride_index[1, 1], rel=1e-13)
+    assert res.baseline["as_given"]["ride_index"] == pytest.approx(s.ride_index[1, 1], rel=1e-13)
     assert res.baseline["no_longitudinal"]["ride_index"] == pytest.approx(s.ride_index[0, 0], rel=1e-13)
     # the optimum improves on Table 2 (the paper: longitudinal dampers help)
-    assert res.ride_index < res.baseline["table2"]["ride_index"]
+    assert res.ride_index < res.baseline["as_given"]["ride_index"]
 
 
 def test_zero_weight_box_works():

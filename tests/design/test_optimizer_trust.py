@@ -88,22 +88,24 @@ def test_significance_bad_input():
         optimize_dampers(significance_pct=0.0, **FAST)
 
 
-def test_as_given_and_deprecated_table2():
+def test_baseline_as_given_is_the_one_key():
     d = optimize_dampers(**FAST).to_dict()
-    assert d["baseline"]["as_given"] == d["baseline"]["table2"]
+    assert set(d["baseline"]) == {"as_given", "no_longitudinal"}
     assert d["baseline"]["as_given"]["weights"] == {"primary": 1.0, "secondary": 1.0}
 
 
 def test_index_keys_follow_the_objective():
     d = optimize_dampers(**FAST).to_dict()                                  # pitch: paper pitch index
-    assert d["paper_pitch_index"] == d["ride_index"] == pytest.approx(4.42 * d["objective"]["value"] ** 0.3)
-    assert "sperling_wz" not in d
+    assert d["paper_pitch_index"] == pytest.approx(4.42 * d["objective"]["value"] ** 0.3)
+    assert "sperling_wz" not in d and "ride_index" not in json.dumps(d)
     d = optimize_dampers(objective="pitch-We", **FAST).to_dict()            # We-weighted: RMS only
     text = json.dumps(d)
     assert "ride_index" not in text and "sperling_wz" not in text and "paper_pitch_index" not in text
     d = optimize_dampers(objective="floor-sperling", **FAST).to_dict()      # Sperling-weighted floor
     assert d["sperling_wz"] == pytest.approx(4.42 * d["objective"]["value"] ** 0.3)
-    assert d["baseline"]["as_given"]["sperling_wz"] == d["baseline"]["as_given"]["ride_index"]
+    assert d["baseline"]["as_given"]["sperling_wz"] == pytest.approx(
+        4.42 * d["baseline"]["as_given"]["objective"] ** 0.3, rel=1e-12)
+    assert "ride_index" not in json.dumps(d) and "paper_pitch_index" not in d
 
 
 def test_cli_min_stiffness_damper_force_and_warnings(capsys):

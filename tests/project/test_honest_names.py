@@ -40,9 +40,9 @@ def test_ride_pitch_unweighted_is_the_paper_pitch_index(capsys):
                      "--json")
     d = json.loads(out)
     assert rc == 0 and "sperling_wz" not in d
-    # Eq. (1) by hand on the reported rms; the deprecated alias equals it
+    # Eq. (1) by hand on the reported rms, under its one key
     assert d["paper_pitch_index"] == pytest.approx(4.42 * d["rms"] ** 0.3, rel=1e-12)
-    assert d["ride_index"] == d["paper_pitch_index"]
+    assert "ride_index" not in d
     rc, out, _ = run(capsys, "ride", "--track", "erri-low", "--speed", "100", "--output", "theta_c_ddot")
     assert "paper pitch index" in out and "Sperling" not in out
 
@@ -52,7 +52,7 @@ def test_ride_sperling_weighted_translational_is_wz(capsys):
                      "--weighting", "sperling-vertical", "--json")
     d = json.loads(out)
     assert rc == 0 and "paper_pitch_index" not in d
-    assert d["sperling_wz"] == pytest.approx(4.42 * d["rms"] ** 0.3, rel=1e-12) and d["ride_index"] == d["sperling_wz"]
+    assert d["sperling_wz"] == pytest.approx(4.42 * d["rms"] ** 0.3, rel=1e-12) and "ride_index" not in d
 
 
 def test_ride_unweighted_floor_has_no_index(capsys):
@@ -70,7 +70,7 @@ def test_ride_speeds_iso_weighted_json_and_table(capsys):
                      "--json")
     d = json.loads(out)
     assert d["paper_pitch_index"] == pytest.approx([4.42 * r ** 0.3 for r in d["rms"]], rel=1e-12)
-    assert d["ride_index"] == d["paper_pitch_index"]
+    assert "ride_index" not in d
 
 
 def test_ride_metric_to_dict_by_hand():
@@ -84,7 +84,9 @@ def test_ride_metric_to_dict_by_hand():
     assert r.to_dict()["sperling_wz"] == pytest.approx(4.42 * 0.5 ** 0.3)
     s = SpeedSweep(np.array([50.0, 60.0]), np.array([0.01, 0.02]), 4.42 * np.array([0.01, 0.02]) ** 0.3,
                    "theta_c_ddot", "t", "frequency", None, "rad/s^2")
-    assert s.index_key == "paper_pitch_index" and "ride_index" in s.to_dict()
+    d = s.to_dict()
+    assert s.index_key == "paper_pitch_index" and "ride_index" not in d
+    assert d["paper_pitch_index"] == pytest.approx(4.42 * np.array([0.01, 0.02]) ** 0.3, rel=1e-15)
 
 
 def test_peaks_never_the_grid_edge():

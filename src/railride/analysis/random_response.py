@@ -566,14 +566,9 @@ class RideMetric:
     def to_dict(self) -> dict:
         """JSON-ready dict with the keys of ``railride ride --json``.
 
-        ``rms``, the index keys of :attr:`indices`, and -- deprecated alias of
-        ``sperling_wz`` / ``paper_pitch_index``, only where one of them
-        applies -- ``ride_index``.
+        ``rms`` and the index keys of :attr:`indices`.
         """
-        ix = self.indices
-        d = {"rms": self.rms, **ix}
-        if _eq1_applies(ix):
-            d["ride_index"] = self.ride_index
+        d = {"rms": self.rms, **self.indices}
         d.update({"method": self.method, "track": self.track, "speed_kmh": self.speed_kmh,
                   "output": self.output, "weighting": self.weighting, "unit": self.unit})
         if self.pade_relative_error is not None:
@@ -604,12 +599,6 @@ class RideMetric:
         from ..plotting.response_plots import plot_ride_metrics
 
         return plot_ride_metrics([self], ax=ax)
-
-
-
-def _eq1_applies(indices: dict) -> bool:
-    """Whether Eq. (1) is a comfort index here (the deprecated ``ride_index`` key stays)."""
-    return "sperling_wz" in indices or "paper_pitch_index" in indices
 
 
 
@@ -821,8 +810,8 @@ class SpeedSweep:
         """JSON-ready dict with the keys of ``railride ride --speeds --json``.
 
         ``ride_index`` (Eq. (1) on each RMS) appears under the name of the
-        index that applies (``sperling_wz`` or ``paper_pitch_index``) and,
-        deprecated, as ``ride_index``; for other signals neither appears.
+        index that applies (``sperling_wz`` or ``paper_pitch_index``); for
+        other signals it does not appear.
         For a Wb/Wk/Wd weighted acceleration ``iso2631_comfort`` lists the
         ISO 2631-1 band at each speed.
         """
@@ -830,7 +819,6 @@ class SpeedSweep:
         key = self.index_key
         if key is not None:
             d[key] = self.ride_index
-            d["ride_index"] = self.ride_index
         elif "iso2631_comfort" in comfort_indices(1.0, self.output, self.weighting, self.unit):
             d["iso2631_comfort"] = [comfort_indices(float(r), self.output, self.weighting, self.unit)
                                     ["iso2631_comfort"] for r in np.asarray(self.rms)]

@@ -97,8 +97,7 @@ class OptimizationResult:
     baseline : dict
         ``as_given`` (all weights 1: the vehicle as given) and
         ``no_longitudinal`` (all weights 0): ride index, objective value,
-        feasibility. ``table2`` is a deprecated duplicate of ``as_given``
-        (the name was right only for the paper's Table 2 vehicle).
+        feasibility.
     grid_check : dict or None
         Brute-force grid: points, best design, its ride index and
         ``optimizer_minus_grid`` (<= ``tolerance`` means no worse).
@@ -164,11 +163,9 @@ class OptimizationResult:
 
         Eq. (1) on the objective appears under the name of the index that
         applies (``paper_pitch_index`` for ``pitch``, ``sperling_wz`` for
-        ``floor-sperling``) and, deprecated, as ``ride_index``; for other
-        objectives (``pitch-We``) neither key appears (the objective's RMS
-        is ``objective.value``). The same holds inside ``baseline`` and
-        ``grid_check``. ``baseline.table2`` is a deprecated duplicate of
-        ``baseline.as_given``.
+        ``floor-sperling``); for other objectives (``pitch-We``) it does not
+        appear (the objective's RMS is ``objective.value``). The same holds
+        inside ``baseline`` and ``grid_check``.
         """
         key = self.index_key
 
@@ -180,7 +177,6 @@ class OptimizationResult:
                 if k == "ride_index":
                     if key is not None:
                         out[key] = v
-                        out["ride_index"] = v
                 else:
                     out[k] = v
             return out
@@ -418,7 +414,6 @@ def optimize_dampers(problem: DamperProblem | None = None, *, seed: int = 0, pop
         baseline[key] = {"weights": problem.design_dict(problem.weights_for(w, w)),
                          "ride_index": float(e.ride_index[0]), "objective": float(e.values[obj.name][0]),
                          "feasible": bool(e.feasible[0])}
-    baseline["table2"] = dict(baseline["as_given"])      # deprecated name of "as_given"
 
     grid_check, grid = None, None
     if grid_points:

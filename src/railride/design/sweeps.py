@@ -126,10 +126,9 @@ class SweepResult:
         ``constant_units`` to its unit (both empty for the weights only);
         ``optimum`` holds every axis by its name, as ``optimize`` does.
         Eq. (1) on the RMS appears under the name of the index that applies
-        (``paper_pitch_index``, ``sperling_wz``) and, deprecated, as
-        ``ride_index`` -- in the map and in ``optimum``; for other outputs
-        (e.g. a Wb/We-weighted or unweighted floor acceleration) neither
-        appears.
+        (``paper_pitch_index``, ``sperling_wz``), in the map and in
+        ``optimum``; for other outputs (e.g. a Wb/We-weighted or unweighted
+        floor acceleration) it does not appear.
         """
         key = self.index_key
         o = self.optimum
@@ -137,9 +136,8 @@ class SweepResult:
         d = {"primary": self.primary, "secondary": self.secondary, "constants": dict(self.constants),
              "constant_units": dict(self.constant_units), "rms": self.rms}
         if key is not None:
-            o[key] = o["ride_index"] = ri
+            o[key] = ri
             d[key] = self.ride_index
-            d["ride_index"] = self.ride_index
         d.update({"output": self.output, "weighting": self.weighting, "unit": self.unit, **self.case,
                   "optimum": o, "evaluations": self.evaluations, "at_bound": self.at_bound,
                   "warnings": self.warnings})
