@@ -480,3 +480,15 @@ def test_evaluate_controller_outputs_subset(vertical):
     assert "z_front_ddot_sperling_rms" in part.metrics() and "z_rear_ddot_rms" not in part.metrics()
     with pytest.raises(ControllerError, match="z_roof"):
         evaluate_controller(d, "erri-low", 120.0, outputs=("z_roof",))
+
+
+def test_actuator_forces_is_a_result_not_a_sequence():
+    # railride keeps no compatibility behaviour: the force RMS values are rms_n, their largest max_n
+    from railride.active.evaluation import ActuatorForces
+
+    f = ActuatorForces(("secondary_vertical_front", "secondary_vertical_rear"), (120.0, 340.0))
+    assert f.max_n == 340.0 and f.rms_n == (120.0, 340.0)
+    assert ActuatorForces((), ()).max_n == 0.0
+    for use in (len, iter, lambda x: x[0]):
+        with pytest.raises(TypeError):
+            use(f)

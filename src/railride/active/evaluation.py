@@ -177,10 +177,7 @@ class ActiveEvaluation:
 class ActuatorForces:
     """Actuator force RMS of a closed loop under the track (for tuning).
 
-    What :func:`evaluate_controller` returns with ``forces_only=True``. It
-    still behaves as the sequence of the force RMS values that call
-    returned before (iteration, ``len``, indexing, ``max(...)``); that use
-    is deprecated, use :attr:`rms_n` or :attr:`max_n`.
+    What :func:`evaluate_controller` returns with ``forces_only=True``.
 
     Attributes
     ----------
@@ -205,15 +202,6 @@ class ActuatorForces:
     def __str__(self) -> str:
         body = ", ".join(f"{a} {f:.4g} N" for a, f in zip(self.actuators, self.rms_n)) or "no actuators"
         return f"actuator force RMS: {body}"
-
-    def __iter__(self):
-        return iter(self.rms_n)
-
-    def __len__(self):
-        return len(self.rms_n)
-
-    def __getitem__(self, index):
-        return self.rms_n[index]
 
 
 
