@@ -154,7 +154,7 @@ class SweepResult:
         return (f"Sweep of RMS {self.output}{w}, {self.case.get('case')} case: {grid}; optimum {at}: "
                 f"RMS {o['rms']:.6g} {self.unit}{ix}")
 
-    def plot(self, ax=None, levels: int = 15, significance_pct: float = 1.0):
+    def plot(self, ax=None, significance_pct: float = 1.0):
         """Map of the RMS with contours in steps of ``significance_pct``, the optimum marked.
 
         Drawn by :func:`railride.plotting.design_plots.plot_sweep_map`, the
@@ -168,9 +168,6 @@ class SweepResult:
         ----------
         ax : matplotlib.axes.Axes, optional
             Axes to draw on (default: a new figure).
-        levels : int
-            Kept for compatibility; the contour levels follow
-            ``significance_pct`` (at most 12 steps).
         significance_pct : float
             Contour step, > 0. [%]
 
