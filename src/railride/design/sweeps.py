@@ -126,10 +126,9 @@ class SweepResult:
         ``constant_units`` to its unit (both empty for the weights only);
         ``optimum`` holds every axis by its name, as ``optimize`` does.
         Eq. (1) on the RMS appears under the name of the index that applies
-        (``paper_pitch_index``, ``sperling_wz``) and, deprecated, as
-        ``ride_index`` -- in the map and in ``optimum``; for other outputs
-        (e.g. a Wb/We-weighted or unweighted floor acceleration) neither
-        appears.
+        (``paper_pitch_index``, ``sperling_wz``), in the map and in
+        ``optimum``; for other outputs (e.g. a Wb/We-weighted or unweighted
+        floor acceleration) it does not appear.
         """
         key = self.index_key
         o = self.optimum
@@ -137,9 +136,8 @@ class SweepResult:
         d = {"primary": self.primary, "secondary": self.secondary, "constants": dict(self.constants),
              "constant_units": dict(self.constant_units), "rms": self.rms}
         if key is not None:
-            o[key] = o["ride_index"] = ri
+            o[key] = ri
             d[key] = self.ride_index
-            d["ride_index"] = self.ride_index
         d.update({"output": self.output, "weighting": self.weighting, "unit": self.unit, **self.case,
                   "optimum": o, "evaluations": self.evaluations, "at_bound": self.at_bound,
                   "warnings": self.warnings})
@@ -156,7 +154,7 @@ class SweepResult:
         return (f"Sweep of RMS {self.output}{w}, {self.case.get('case')} case: {grid}; optimum {at}: "
                 f"RMS {o['rms']:.6g} {self.unit}{ix}")
 
-    def plot(self, ax=None, levels: int = 15, significance_pct: float = 1.0):
+    def plot(self, ax=None, significance_pct: float = 1.0):
         """Map of the RMS with contours in steps of ``significance_pct``, the optimum marked.
 
         Drawn by :func:`railride.plotting.design_plots.plot_sweep_map`, the
@@ -170,9 +168,6 @@ class SweepResult:
         ----------
         ax : matplotlib.axes.Axes, optional
             Axes to draw on (default: a new figure).
-        levels : int
-            Kept for compatibility; the contour levels follow
-            ``significance_pct`` (at most 12 steps).
         significance_pct : float
             Contour step, > 0. [%]
 
