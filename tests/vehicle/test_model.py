@@ -266,3 +266,34 @@ def test_half_vehicle_implements_the_linear_model_interface():
     assert AffineHalfVehicle(model_class=Other).model(AffineHalfVehicle().base).__class__ is Other
     with pytest.raises(ParameterError, match="model_class"):
         AffineHalfVehicle(model_class=lambda params, formulation: object())
+
+
+@pytest.mark.parametrize("form", ["displacement", "velocity"])
+def test_state_matrices_are_the_statespace_without_python_control(form):
+    from railride.vehicle.model import HalfVehicle
+
+    hv = HalfVehicle()
+    outs = ["theta_c_ddot", "z_front_ddot", "z_c"]
+    A, B, C, D, states, ins, names = hv.state_matrices(inputs=["z_w1", "z_w3"], outputs=outs, input_form=form)
+    ss = hv.statespace(inputs=["z_w1", "z_w3"], outputs=outs, input_form=form)
+    for mine, theirs in zip((A, B, C, D), (ss.A, ss.B, ss.C, ss.D)):
+        np.testing.assert_array_equal(mine, np.asarray(theirs))        # the same arrays, bit for bit
+    assert list(ss.state_labels) == list(states) and list(ss.input_labels) == list(ins)
+    assert list(names) == outs
+
+
+def test_the_track_grid_of_a_model_needs_no_python_control():
+    # a sweep's worker builds this grid for a design the residue engine hands to the grid engine;
+    # importing python-control there cost 1.3-2.4 s on the tail of a parallel sweep
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "from railride.vehicle.model import HalfVehicle\n"
+            "from railride.analysis.random_response import shared_track_grid\n"
+            "from railride.track import load_track\n"
+            "f, hi = shared_track_grid(HalfVehicle(), [('theta_c_ddot', 'We')], load_track('erri-low'), 120.0)\n"
+            "assert f.size > 100 and hi > 0\n"
+            "print('control' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -38,16 +38,6 @@ def _is_control(obj, kind: str) -> bool:
 
 
 # ================================================================ weightings
-def _weighting_tf(name):
-    """Resolve a weighting name to a transfer function (``railride.weighting``)."""
-    try:
-        from ..comfort.filters import weighting
-    except ImportError:  # pragma: no cover - the module exists in the package
-        raise WeightingError(f"weighting {name!r}: railride.weighting is not available") from None
-    return weighting(name)
-
-
-
 @dataclass(frozen=True)
 class _Weighting:
     label: str | None
@@ -67,9 +57,9 @@ def _resolve_weighting(weighting) -> _Weighting | None:
     if weighting is None:
         return None
     if isinstance(weighting, str):
-        from ..comfort.filters import weighting_matrices, weighting_response
+        from ..comfort.filters import weighting_matrices, weighting_parameters, weighting_response
 
-        _weighting_tf(weighting)                      # validates the name (WeightingError)
+        weighting_parameters(weighting)               # validates the name (WeightingError), no python-control
         return _Weighting(weighting, *weighting_matrices(weighting),
                           response=lambda f, n=weighting: weighting_response(n, f))
     if _is_control(weighting, "TransferFunction"):

@@ -787,6 +787,7 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     # figures are drawn on the executor only where its tasks run in processes (matplotlib is
     # not thread-safe)
     doc, chosen = study_document(res, sections, progress, executor if in_other_processes(executor) else None)
+    study_dict = res.to_dict()              # while the executor draws the figures
     pages = write_pdf(doc, out_path, f"railride — {res.study.title}", source_dir=source_dir)
     return {"path": str(out_path), "sections": chosen, "pages": pages, "figures": len(doc.figures),
-            "study": res.to_dict(), "source": None if source_dir is None else str(source_dir)}
+            "study": study_dict, "source": None if source_dir is None else str(source_dir)}
