@@ -26,8 +26,9 @@ Runs, each beside the reference per-design python-control loop
   units of 1,000 reference designs);
 - ``workloads``: ``bench_workloads.py --only lqr,optimize`` (``lqr_active.py``
   <= 20 s, ``optimize_dampers.py --case track`` <= 10 s; a few minutes);
-- ``suite``: ``python -m pytest -q`` wall time with one BLAS thread, as
-  ``make test`` runs it: under 5 minutes on 2 cores (several minutes).
+- ``suite``: ``python -m pytest -n auto`` wall time with one BLAS thread, as
+  ``make test`` runs it (one pytest-xdist process per CPU): under 5 minutes
+  on 2 cores (a few minutes).
 
 ``--quick``: fewer designs and repeats (a rough check, not the figure).
 On a shared machine rely on the ratios; the verdicts are meant for an idle
@@ -170,11 +171,11 @@ def _workloads(rows, quick):
 def _suite(rows, quick):
     t0 = time.perf_counter()
     env = dict(_env(), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")   # as make test
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"], cwd=ROOT,
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-n", "auto", "-p", "no:cacheprovider"], cwd=ROOT,
                           env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     tail = [ln for ln in proc.stdout.splitlines() if " passed" in ln or " failed" in ln]
-    rows.append(("test suite (python -m pytest -q)", "< 300 s on 2 cores",
+    rows.append(("test suite (python -m pytest -n auto)", "< 300 s on 2 cores",
                  f"{wall:.0f} s wall ({tail[-1].strip('= ') if tail else 'exit ' + str(proc.returncode)})",
                  ("PASS" if wall < 300 else "NOT MET") if proc.returncode == 0 else "NOT MET (failures)"))
 
