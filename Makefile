@@ -32,7 +32,7 @@ test: $(VENV)/.installed-test
 	$(VENV)/bin/ruff check src tests analyses benchmarks
 	# one BLAS thread: the tests solve many small systems, where threads only contend (5x slower
 	# on a 2-core machine for the FE reference of tests/vehicle/test_flexible.py)
-	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m pytest -n $(TEST_WORKERS)
+	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 clean:
 	rm -rf $(VENV) reports/figures reports/*.pdf

@@ -67,6 +67,7 @@ def readme_runs(tmp_path_factory):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("readme")      # one worker runs the 95 s fixture, not each of them
 @pytest.mark.parametrize("line", _command_lines())
 def test_readme_line_runs_as_pasted(line, readme_runs):
     r = readme_runs[line]
