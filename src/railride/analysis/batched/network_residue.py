@@ -40,17 +40,7 @@ class NetworkResidueEvaluator(ResidueEvaluator):
             self._constant_cache = [b for b in range(len(parts)) if const[b]]
         return self._constant_cache
 
-    def _block_modes(self, theta, blocks):
+    def _modes_of_block(self, theta, b):
         from ._networks import block_modes
 
-        n = theta.shape[0]
-        const = self._constant_blocks()
-        if getattr(self, "_modes_cache", None) is None:
-            self._modes_cache = {}
-        for b in blocks:
-            if b in const:
-                if b not in self._modes_cache:
-                    self._modes_cache[b] = block_modes(self, self.model.base[None, :], b)[1:]
-                yield (np.arange(n),) + tuple(np.broadcast_to(a, (n,) + a.shape[1:]) for a in self._modes_cache[b])
-            else:
-                yield block_modes(self, theta, b)
+        return [block_modes(self, theta, b)]

@@ -225,13 +225,15 @@ class ResidueEvaluator(ResponseEvaluator):
         for b in blocks:
             if b in const:
                 if b not in self._modes_cache:
-                    self._modes_cache[b] = [self._modes(*sys) for sys in
-                                            self._track_systems(self.model.base[None, :], [b])]
-                for _, *arrays in self._modes_cache[b]:
+                    self._modes_cache[b] = [m[1:] for m in self._modes_of_block(self.model.base[None, :], b)]
+                for arrays in self._modes_cache[b]:
                     yield (np.arange(n),) + tuple(np.broadcast_to(a, (n,) + a.shape[1:]) for a in arrays)
             else:
-                for sys in self._track_systems(theta, [b]):
-                    yield self._modes(*sys)
+                yield from self._modes_of_block(theta, b)
+
+    def _modes_of_block(self, theta, b):
+        """The modal forms of block ``b`` for designs ``theta``: one per realization of :meth:`_track_systems`."""
+        return [self._modes(*sys) for sys in self._track_systems(theta, [b])]
 
     @staticmethod
     def _modes(idx, A, B, Cs, Db, Eb):
