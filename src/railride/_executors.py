@@ -11,7 +11,11 @@ serial run.
 Every worker runs its BLAS with one thread (:func:`one_blas_thread`): the
 chunks are many small batched solves, and a multi-threaded BLAS in each of
 two processes on two cores makes them fight for the cores (5-7 times slower
-than serial). The serial path keeps the BLAS's default.
+than serial). The process that enters :func:`executor` runs one BLAS thread
+too, for the block (:func:`_one_blas_thread_here`), serial runs included: a
+multi-threaded BLAS rounds some products differently (the last digit or two
+of a 201 x 201 track sweep), and one thread is no slower for these sizes, so
+the numbers do not depend on ``--workers``.
 
 Imports nothing of the numerical stack, and at first only what ``--help``
 needs (:func:`scheduler_address`, the type of ``--scheduler``): pickle,
@@ -50,8 +54,8 @@ def one_blas_thread() -> None:
     limited with :func:`threadpoolctl.threadpool_limits`, and the
     environment variables of :data:`BLAS_THREAD_VARIABLES` are set to 1 for
     the libraries the worker loads later. Once per process (a second call
-    returns at once). Not called in the serial path, which keeps the
-    default.
+    returns at once). The process that runs :func:`executor` is limited
+    for its block only (:func:`_one_blas_thread_here`).
     """
     global _LIMITED_PID
     if _LIMITED_PID == os.getpid():
@@ -62,6 +66,32 @@ def one_blas_thread() -> None:
 
     threadpool_limits(limits=1)
     _LIMITED_PID = os.getpid()
+
+
+@contextlib.contextmanager
+def _one_blas_thread_here():
+    """This process's BLAS and OpenMP libraries with one thread each while the block runs.
+
+    The libraries already loaded are limited with
+    :func:`threadpoolctl.threadpool_limits` and restored afterwards; the
+    environment variables of :data:`BLAS_THREAD_VARIABLES` are 1 during the
+    block (for a library loaded in it, e.g. scipy's OpenBLAS at its first
+    import, which then keeps one thread) and restored afterwards.
+    """
+    saved = {name: os.environ.get(name) for name in BLAS_THREAD_VARIABLES}
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ[name] = "1"
+    try:
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1):
+            yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
 
 
 def _in_one_blas_thread(fn, /, *args, **kwargs):
@@ -267,21 +297,27 @@ def executor(workers: int | None = None, scheduler: str | None = None, timeout_s
     The workers of both kinds run with one BLAS thread
     (:func:`one_blas_thread`): the pool's processes from their initializer,
     the dask workers before their first task of this run (and from then on;
-    an in-process cluster, ``processes=False``, is this process).
+    an in-process cluster, ``processes=False``, is this process). This
+    process runs one BLAS thread while the block runs, serial or not
+    (:func:`_one_blas_thread_here`), so that the numbers are the same
+    whatever the executor.
     """
     if workers is not None and scheduler is not None:
         raise ParameterError(f"workers, scheduler: expected one of them, got workers {workers} and "
                              f"scheduler {scheduler!r}")
     if scheduler is not None:
-        with _dask_executor(str(scheduler), SCHEDULER_TIMEOUT_S if timeout_s is None else timeout_s) as ex:
+        with _dask_executor(str(scheduler), SCHEDULER_TIMEOUT_S if timeout_s is None else timeout_s) as ex, \
+                _one_blas_thread_here():
             yield ex
         return
     if workers is None or _check_workers(workers) == 1:
-        yield None
+        with _one_blas_thread_here():
+            yield None
         return
     from concurrent.futures import ProcessPoolExecutor
 
-    with ProcessPoolExecutor(max_workers=workers, initializer=_worker_start, mp_context=_start_context()) as ex:
+    with ProcessPoolExecutor(max_workers=workers, initializer=_worker_start, mp_context=_start_context()) as ex, \
+            _one_blas_thread_here():
         yield ex
 
 

@@ -29,7 +29,6 @@ objects are made by the callers.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 from ._defaults import DEFAULTS
 from ._errors import ModelError
@@ -280,6 +279,8 @@ def modal_form(A, B, C, cond_limit: float = MODAL_COND):
     g = A2.shape[0]
     finite = np.isfinite(A2).all(axis=(1, 2))
     Ab, sc = np.zeros_like(A2), np.ones((g, n))
+    import scipy.linalg                    # here: scipy costs ~0.3 s to import, which a sweep does not need
+
     for i in np.flatnonzero(finite):
         Ab[i], (sc[i], _) = scipy.linalg.matrix_balance(A2[i], permute=False, separate=True)
     lam, V = np.linalg.eig(Ab)
@@ -848,6 +849,8 @@ def marginal_split(A, tol: float | None = None):
     A = np.asarray(A, dtype=float)
     if tol is None:
         tol = MARGINAL_RTOL * float(system_scale(A))
+    import scipy.linalg
+
     T, Z, m = scipy.linalg.schur(A, output="real", sort=lambda re, im: re >= -tol)
     n = A.shape[0]
     if m == 0 or m == n:

@@ -212,16 +212,29 @@ def _blas_threads():
             os.environ.get("OPENBLAS_NUM_THREADS"))
 
 
-def test_serial_path_keeps_the_blas_default():
-    # in a fresh process with two BLAS threads: the serial executor changes nothing
+def test_serial_block_runs_one_blas_thread_then_restores():
+    # in a fresh process with two BLAS threads: one thread inside the serial block, two again after it
     code = ("import os, threadpoolctl, numpy; from railride import _executors\n"
-            "with _executors.executor(workers=1) as ex: assert ex is None\n"
-            "print(sorted({i['num_threads'] for i in threadpoolctl.threadpool_info() if i['user_api'] == 'blas'}),"
-            " os.environ.get('OPENBLAS_NUM_THREADS'))")
+            "def seen(): return (sorted({i['num_threads'] for i in threadpoolctl.threadpool_info()"
+            " if i['user_api'] == 'blas'}), os.environ.get('OPENBLAS_NUM_THREADS'))\n"
+            "with _executors.executor(workers=1) as ex:\n    assert ex is None\n    inside = seen()\n"
+            "print(*inside, *seen())")
     env = {k: v for k, v in os.environ.items() if k not in _executors.BLAS_THREAD_VARIABLES}
     env["OPENBLAS_NUM_THREADS"] = "2"
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
-    assert out.split() == ["[2]", "2"]
+    assert out.split() == ["[1]", "1", "[2]", "2"]
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_workers_equal_serial_exactly_with_the_blas_default():
+    # a user's shell sets no BLAS thread count (make test sets one, which would hide this): a serial run in a
+    # multi-threaded BLAS rounded the 33 x 33 sweep's last digits differently from the one-thread workers
+    env = {k: v for k, v in os.environ.items() if k not in _executors.BLAS_THREAD_VARIABLES}
+    env["OPENBLAS_NUM_THREADS"] = "2"
+    run = [sys.executable, "-c", "import sys; from railride.cli import main; sys.exit(main(sys.argv[1:]))"]
+    serial, pooled = (subprocess.run(run + TRACK_SWEEP + extra, env=env, capture_output=True, check=True).stdout
+                      for extra in ([], ["--workers", "2"]))
+    assert json.loads(serial)["rms"] and serial == pooled
 
 
 def test_dask_workers_run_one_blas_thread(cluster):
