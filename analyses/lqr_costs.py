@@ -26,7 +26,8 @@ import sys
 import numpy as np
 
 from railride.active.evaluation import ActiveComparison, evaluate_controller
-from railride.active.plants import ACTUATOR_LAYOUTS, actuated_plant
+from railride.active.names import ACTUATOR_LAYOUTS
+from railride.active.plants import actuated_plant
 from railride.active.problem import COSTS, FEEDBACK_STATES, passive_design, physical_state_shift
 from railride.active.tuning import design_controller
 from railride.analysis.random_response import integrate_psd, output_psd

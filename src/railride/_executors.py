@@ -32,7 +32,7 @@ import re
 
 from ._errors import ParameterError
 
-__all__ = ["executor", "usable_cpus", "executor_workers", "one_blas_thread", "SCHEDULER_TIMEOUT_S",
+__all__ = ["executor", "CallerRuns", "usable_cpus", "executor_workers", "one_blas_thread", "SCHEDULER_TIMEOUT_S",
            "BLAS_THREAD_VARIABLES", "scheduler_address", "map_chunks", "in_other_processes"]
 
 #: How long to wait for a dask scheduler to answer. [s]
@@ -180,11 +180,22 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
     import pickle
 
     token = f"{os.getpid()}-{next(_TOKENS)}-{id(obj)}"
-    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
-    futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks]
     out = []
+    if isinstance(executor, CallerRuns) and chunks:
+        # the first chunk here, before obj is pickled: the workers receive what it caches on its first
+        # chunk (and a pool forked now has the modules it imported); the chunks run here use obj itself
+        import threading
+
+        out.append(getattr(obj, method)(chunks[0]))
+        if progress is not None:
+            progress(1 if sizes is None else sizes[0])
+        while len(_SHARED) >= _SHARED_KEEP:
+            _SHARED.pop(next(iter(_SHARED)), None)
+        _SHARED[(token, threading.get_ident())] = obj
+    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks[len(out):]]
     try:
-        for i, fut in enumerate(futures):
+        for i, fut in enumerate(futures, len(out)):
             out.append(fut.result())
             if progress is not None:
                 progress(1 if sizes is None else sizes[i])
@@ -316,9 +327,164 @@ def executor(workers: int | None = None, scheduler: str | None = None, timeout_s
         return
     from concurrent.futures import ProcessPoolExecutor
 
-    with ProcessPoolExecutor(max_workers=workers, initializer=_worker_start, mp_context=_start_context()) as ex, \
+    with ProcessPoolExecutor(max_workers=workers - 1, initializer=_worker_start, mp_context=_start_context()) as pool, \
             _one_blas_thread_here():
-        yield ex
+        yield CallerRuns(pool, workers)
+
+
+class CallerRuns:
+    """``workers`` processes: this one and a pool of ``workers - 1``; this one runs tasks while it waits.
+
+    The tasks wait in one queue, in the order they were submitted. The pool
+    is given one task per worker process at a time (the oldest, as a
+    worker finishes one); when this process asks for a result that is not
+    ready, it runs a task here instead of waiting: that task itself if
+    nobody has started it, else a task submitted with :meth:`submit_here`,
+    else the newest of the queue (so that the last tasks, often the
+    largest, are not left to one process at the end). So this
+    process, otherwise idle while the workers compute, is one of the
+    workers; the work is shared as it finishes, however long each task is;
+    and a task that needs a library only this process has imported
+    (python-control, for the controller designs) can be kept here. The
+    tasks are the same functions of the same arguments wherever they run,
+    so the numbers are the same.
+
+    Submit and wait from one thread. The futures it returns have
+    ``result()``, ``done()`` and ``cancel()``.
+
+    Parameters
+    ----------
+    pool : concurrent.futures.Executor
+        The other processes (``workers - 1`` of them).
+    workers : int
+        All the processes that compute, this one included (what
+        :func:`executor_workers` reports).
+    """
+
+    _railride_processes = True          # the pool's tasks run in processes (in_other_processes)
+
+    def __init__(self, pool, workers: int):
+        import collections
+        import threading
+
+        self._pool, self.workers = pool, workers
+        self._lock = threading.RLock()  # the pool's result thread hands on the next task
+        self._queue = collections.deque()   # tasks not yet started, for the pool or here
+        self._here: list = []           # tasks for this process only, not yet run
+        self._in_pool = 0
+
+    def submit(self, fn, /, *args, **kwargs):
+        """A task for the pool or for this process, whichever is free first."""
+        task = _Task(self, fn, args, kwargs)
+        with self._lock:
+            self._queue.append(task)
+            self._feed()
+        return task
+
+    def submit_here(self, fn, /, *args, **kwargs):
+        """A task for this process only, run when this process first waits (or asks for its result)."""
+        task = _Task(self, fn, args, kwargs)
+        self._here.append(task)
+        return task
+
+    def shutdown(self, wait=True, **kwargs):
+        return self._pool.shutdown(wait=wait, **kwargs)
+
+    def _feed(self) -> None:
+        """Give the pool the next tasks while it has a worker without one (under the lock)."""
+        while self._in_pool < self.workers - 1 and self._queue:
+            task = self._queue.popleft()
+            fn, args, kwargs = task._call
+            try:
+                future = self._pool.submit(fn, *args, **kwargs)
+            except RuntimeError:        # the pool is shutting down (an error ended the run)
+                self._queue.appendleft(task)
+                return
+            task._future, self._in_pool = future, self._in_pool + 1
+            future.add_done_callback(self._pool_done)
+
+    def _pool_done(self, _future) -> None:
+        with self._lock:
+            self._in_pool -= 1
+            self._feed()
+
+    def _take(self, task) -> bool:
+        """Take ``task`` out of the queue to run it here: True if nobody has started it."""
+        with self._lock:
+            try:
+                self._queue.remove(task)
+            except ValueError:
+                return False
+            return True
+
+    def _help(self) -> bool:
+        """Run one task here: a here-only one, else the newest of the queue; False if there is none."""
+        if self._here:
+            self._here.pop(0)._run_here()
+            return True
+        with self._lock:                # the newest: the pool works from the oldest, so the two meet last
+            task = self._queue.pop() if self._queue else None
+        if task is None:
+            return False
+        task._run_here()
+        return True
+
+
+class _Task:
+    """A task of :class:`CallerRuns`: queued, in the pool (``_future``), or run here (``_here``)."""
+
+    def __init__(self, owner, fn, args, kwargs):
+        self._owner, self._call = owner, (fn, args, kwargs)
+        self._future = None             # the pool's future once the pool has the task
+        self._here = None               # (value, exception) once run here
+        self._cancelled = False
+
+    def _run_here(self):
+        fn, args, kwargs = self._call
+        try:
+            self._here = (fn(*args, **kwargs), None)
+        except Exception as exc:        # noqa: BLE001 - raised again by result(), as a future does
+            self._here = (None, exc)
+        self._call = None
+
+    def done(self) -> bool:
+        if self._here is not None or self._cancelled:
+            return True
+        return self._future is not None and self._future.done()
+
+    def cancel(self) -> bool:
+        if self._cancelled:
+            return True
+        if self._here is not None:
+            return False
+        if self._future is None:
+            if self in self._owner._here:
+                self._owner._here.remove(self)
+            elif not self._owner._take(self):
+                return self._future is not None and self._future.cancel()
+            self._cancelled = True
+            return True
+        return self._future.cancel()
+
+    def result(self, timeout=None):
+        from concurrent.futures import CancelledError
+
+        while self._here is None:
+            if self._cancelled:
+                raise CancelledError()
+            if self._future is None:
+                if self in self._owner._here:           # a task for this process: now
+                    self._owner._here.remove(self)
+                    self._run_here()
+                elif self._owner._take(self):            # not started anywhere: here
+                    self._run_here()
+                continue                                 # (else the pool took it meanwhile)
+            if self._future.done() or not self._owner._help():   # else another task meanwhile
+                return self._future.result(timeout)
+        value, exc = self._here
+        if exc is not None:
+            raise exc
+        return value
 
 
 def _start_context():

@@ -14,7 +14,8 @@ from railride.active.h2 import h2_lmi_design
 from railride.active.lqg import lqg_design
 from railride.active.lqr import lqr_design, lqr_gain
 from railride.active.skyhook import skyhook_design
-from railride.active.plants import ACTUATOR_LAYOUTS, actuated_plant
+from railride.active.names import ACTUATOR_LAYOUTS
+from railride.active.plants import actuated_plant
 from railride.vehicle.model import HalfVehicle
 from railride.vehicle.parameters import VehicleParameters
 

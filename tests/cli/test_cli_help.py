@@ -103,8 +103,7 @@ print(json.dumps({"code": code, "err": err.getvalue(),
 
 def test_registered_choices_equal_the_library():
     from railride.active.lqr import TRACK_VELOCITY_BANDWIDTH_HZ
-    from railride.active.plants import ACTUATOR_LAYOUTS
-    from railride.active.tuning import CONTROLLERS
+    from railride.active.names import ACTUATOR_LAYOUTS, CONTROLLERS
     from railride.analysis.cases import CASES
     from railride.analysis.random_response import RIDE_METHODS
     from railride.cli import _choices

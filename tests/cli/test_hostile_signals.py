@@ -166,14 +166,15 @@ def test_ctrl_c_with_worker_processes_is_one_line(tmp_path):
     out.write_text("old")
     env = {**os.environ, "PYTHONPATH": SRC, "OPENBLAS_NUM_THREADS": "1"}
     p = subprocess.Popen([sys.executable, "-c", "import sys; from railride.cli import main; sys.exit(main())",
-                          "sweep", "--primary", "0:3:200", "--secondary", "0:3:200", "--case", "track",
+                          "sweep", "--primary", "0:3:400", "--secondary", "0:3:400", "--case", "track",
                           "--workers", "2", "--out", str(out)], env=env, cwd=tmp_path, start_new_session=True,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 300
-    while time.time() < deadline and len(_children(p.pid)) < 2 and p.poll() is None:
-        time.sleep(0.2)
-    assert len(_children(p.pid)) >= 2, "the workers never started"
-    time.sleep(1.0)
+    # --workers 2: this process and one forked worker compute the chunks
+    while time.time() < deadline and len(_children(p.pid)) < 1 and p.poll() is None:
+        time.sleep(0.05)
+    assert len(_children(p.pid)) >= 1, "the worker never started"
+    time.sleep(0.5)
     os.killpg(p.pid, signal.SIGINT)                 # what the terminal does on Ctrl-C
     _, err = p.communicate(timeout=300)
     assert p.returncode == 130, err

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import subprocess
+from pathlib import Path
 import sys
 
 import numpy as np
@@ -52,7 +53,8 @@ def test_pool_workers_run_one_blas_thread():
     # before the cluster fixture starts its threads, like the test above
     with _executors.executor(workers=2) as ex:
         seen = [f.result() for f in [ex.submit(_blas_threads) for _ in range(4)]]
-    assert all(pid != os.getpid() for pid, _, _ in seen)        # they ran in the workers
+    assert seen[0][0] != os.getpid()            # the first went to the pool's worker at once
+    # the worker and this process (which runs tasks while it waits) alike
     assert all(threads == [1] and env == "1" for _, threads, env in seen), seen
 
 
@@ -295,16 +297,58 @@ def test_map_chunks_unpickles_the_object_once_per_process():
 
 @pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
 def test_map_chunks_in_a_pool_one_copy_per_worker():
-    sizes, done = [1, 2, 1, 3] * 4, []
+    sizes, done, obj = [1, 2, 1, 3] * 4, [], _Counted()
     with _executors.executor(workers=2) as ex:
-        out = _executors.map_chunks(ex, _Counted(), "where", [[i] * n for i, n in enumerate(sizes)],
+        out = _executors.map_chunks(ex, obj, "where", [[i] * n for i, n in enumerate(sizes)],
                                     progress=done.append, sizes=sizes)
     assert [r[2] for r in out] == [[2 * i] * n for i, n in enumerate(sizes)]     # in order
     assert done == sizes
     copies = {}
     for pid, obj_id, _ in out:
         copies.setdefault(pid, set()).add(obj_id)
-    assert os.getpid() not in copies and all(len(v) == 1 for v in copies.values())
+    assert all(len(v) == 1 for v in copies.values())
+    assert copies[os.getpid()] == {id(obj)}     # this process ran the first chunk (at least) on obj itself
+    assert len(copies) == 2                     # and the worker the others it took, on its one copy
+
+
+def _slow_pid(x, delay=0.02):
+    import time
+
+    time.sleep(delay)
+    if x == "boom":
+        raise ValueError("boom")
+    return os.getpid(), x
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_caller_runs_shares_the_tasks_with_its_pool():
+    with _executors.executor(workers=2) as ex:
+        assert isinstance(ex, _executors.CallerRuns) and _executors.executor_workers(ex) == 2
+        tasks = [ex.submit(_slow_pid, i) for i in range(40)]
+        here = ex.submit_here(_slow_pid, "here")
+        out = [t.result() for t in tasks]
+        assert [x for _, x in out] == list(range(40))                  # every result, in order
+        pids = {pid for pid, _ in out}
+        assert pids == {os.getpid(), pids.difference({os.getpid()}).pop()}  # this process and one worker
+        assert here.done() and here.result() == (os.getpid(), "here")  # run here, while it waited
+        with pytest.raises(ValueError, match="boom"):                  # raised where it is asked for
+            ex.submit(_slow_pid, "boom").result()
+        with pytest.raises(ValueError, match="boom"):
+            ex.submit_here(_slow_pid, "boom").result()
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_caller_runs_cancels_a_queued_task():
+    from concurrent.futures import CancelledError
+
+    with _executors.executor(workers=2) as ex:
+        first = ex.submit(_slow_pid, 0, 0.5)        # the worker's, at once
+        queued = ex.submit(_slow_pid, 1)
+        assert not first.cancel()                   # started
+        assert queued.cancel() and queued.done() and queued.cancel()
+        with pytest.raises(CancelledError):
+            queued.result()
+        assert first.result()[1] == 0
 
 
 def test_figures_drawn_only_on_executors_of_processes():
@@ -361,6 +405,31 @@ def test_commands_that_need_no_control_do_not_import_it(argv):
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1] == "0"
+
+
+def test_loading_a_study_with_active_layouts_imports_no_control():
+    # the layouts and controllers are checked by name (railride.active.names): the processes a report
+    # forks for its tasks inherit only what the study needs; python-control comes with the controller designs
+    code = ("import sys; from railride.study.spec import load_study\n"
+            "s = load_study(sys.argv[1]); assert s.active is not None\n"
+            "print(*sorted(m for m in ('control', 'scipy.signal', 'matplotlib') if m in sys.modules))")
+    study = Path(__file__).resolve().parents[2] / "benchmarks" / "studies" / "five-designs.toml"
+    proc = subprocess.run([sys.executable, "-c", code, str(study)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == ""
+
+
+def test_emit_json_with_a_value_encoded_beforehand_writes_the_same_bytes(capsys):
+    from railride.cli._common import emit_json, json_text
+
+    study = {"x": [1.5, float("nan"), np.float64(2.0)], "s": "a \"quoted\" \u00e9", "n": {"k": (1, 2)}}
+    obj = {"path": "r.pdf", "study": study, "pages": 3, "provenance": {"v": 1}}
+    emit_json(obj)
+    plain = capsys.readouterr().out
+    emit_json(obj, {"study": (study, json_text(study))})
+    assert capsys.readouterr().out == plain
+    emit_json({**obj, "study": {"other": 1}}, {"study": (study, json_text(study))})   # not that value: not used
+    assert json.loads(capsys.readouterr().out)["study"] == {"other": 1}
 
 
 # ------------------------------------------------------------- repeated work in a study

@@ -196,3 +196,25 @@ def test_prose_keeps_design_names_as_written():
 
     t = prose("'c_2x x3' raises the centre floor W_z by 5 %", keep=["c_2x x3"])
     assert t.startswith("'" + esc("c_2x x3") + "'") and '$W_"z"$' in t
+
+
+def test_meanwhile_runs_while_typst_compiles_and_a_failure_still_leaves_no_file(tmp_path):
+    import threading
+
+    from railride.report.document import Document, write_pdf
+
+    seen = []
+    doc = Document("fine")
+    doc.para("One paragraph.")
+    pages = write_pdf(doc, tmp_path / "ok.pdf", "footer",
+                      meanwhile=lambda: seen.append({t.name for t in threading.enumerate()}))
+    assert pages == 1 and (tmp_path / "ok.pdf").read_bytes().startswith(b"%PDF")
+    assert seen and "railride-typst" in seen[0]           # the compiler's thread was running meanwhile
+    broken = Document("broken")
+    broken.add("#unknown-function()")
+    with pytest.raises(RuntimeError, match="Typst"):
+        write_pdf(broken, tmp_path / "x.pdf", "footer", meanwhile=lambda: None)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.pdf"]
+    with pytest.raises(KeyError):                         # an error of meanwhile itself, after the join
+        write_pdf(doc, tmp_path / "y.pdf", "footer", meanwhile=lambda: {}["x"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.pdf"]

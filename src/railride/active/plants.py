@@ -71,22 +71,16 @@ import scipy.linalg
 from .._errors import ControllerError, ModelError
 from .._lti import marginal_split, reachable_basis
 from .._validate import describe, real_array, text
+from .names import ACTUATOR_LAYOUTS
 from ..vehicle.model import HalfVehicle, signal_name
 
 __all__ = [
-    "ACTUATOR_LAYOUTS",
     "ActuatedPlant",
     "actuated_plant",
     "force_input_name",
     "remove_unreachable_marginal_modes",
 ]
 
-#: Actuator layouts: name -> suspension elements that carry an actuator.
-ACTUATOR_LAYOUTS: dict[str, tuple[str, ...]] = {
-    "secondary-vertical": ("z2_front", "z2_rear"),
-    "secondary-longitudinal": ("x2_front", "x2_rear"),
-    "primary-longitudinal": ("x1_w1", "x1_w2", "x1_w3", "x1_w4"),
-}
 
 #: Disturbance inputs of every actuated plant: vertical wheel displacements. [m]
 

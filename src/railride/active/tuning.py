@@ -49,11 +49,10 @@ from .h2 import h2_lmi_design
 from .skyhook import skyhook_design
 from .lqg import lqg_design
 from .evaluation import evaluate_controller
+from .names import CONTROLLERS
 
-__all__ = ['CONTROLLERS', 'RHO_RANGE', 'C_SKY_RANGE', 'design_controller']
+__all__ = ['RHO_RANGE', 'C_SKY_RANGE', 'design_controller']
 
-#: Controllers the command line offers.
-CONTROLLERS = ("lqr", "lqr-track", "lqg", "skyhook", "h2-lmi")
 
 
 

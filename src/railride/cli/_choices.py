@@ -40,10 +40,10 @@ OBJECTIVES = ("pitch", "pitch-We", "floor-sperling")
 #: The keys of :data:`railride.design.damper_problem.VARIABLES`.
 VARIABLES = ("stage", "coefficients")
 
-#: :data:`railride.active.tuning.CONTROLLERS`
+#: :data:`railride.active.names.CONTROLLERS`
 CONTROLLERS = ("lqr", "lqr-track", "lqg", "skyhook", "h2-lmi")
 
-#: The keys of :data:`railride.active.plants.ACTUATOR_LAYOUTS`.
+#: The keys of :data:`railride.active.names.ACTUATOR_LAYOUTS`.
 ACTUATOR_LAYOUTS = ("secondary-vertical", "secondary-longitudinal", "primary-longitudinal")
 
 #: :data:`railride.active.lqr.TRACK_VELOCITY_BANDWIDTH_HZ` [Hz]

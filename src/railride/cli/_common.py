@@ -33,7 +33,7 @@ if TYPE_CHECKING:  # the numerical stack is imported when a command runs, not fo
 
 __all__ = [
     "add_vehicle_options", "add_json_option", "vehicle_from_args", "model_from_args",
-    "weights_from_args", "parameter_set_from_args", "emit_json", "to_jsonable", "Progress", "atomic_output",
+    "weights_from_args", "parameter_set_from_args", "emit_json", "json_text", "to_jsonable", "Progress", "atomic_output",
     "parse_range", "parse_float", "check_output_path", "check_figure_path", "FIGURE_FORMATS",
     "add_frequency_grid_options", "frequency_grid_from_args", "atomic_outputs", "parse_count", "parse_seed",
     "check_grid_cells", "base_vehicle_from_args", "parse_weighting", "parse_speeds", "provenance",
@@ -449,15 +449,33 @@ def set_current_args(args) -> None:
     _CURRENT_ARGS = args
 
 
-def emit_json(obj) -> None:
+def json_text(obj) -> str:
+    """The JSON text of ``obj`` as :func:`emit_json` writes it (strict: no NaN or infinity)."""
+    return json.dumps(to_jsonable(obj), allow_nan=False)
+
+
+def emit_json(obj, encoded=None) -> None:
     """Print one JSON object on stdout, with a ``provenance`` object.
 
     A dict gets ``provenance`` (:func:`provenance` of the running command's
-    options) unless it already has one.
+    options) unless it already has one. ``encoded``: ``{key: (value,
+    json_text(value))}`` of values encoded beforehand (e.g. while Typst
+    compiled a report); the text is used where ``obj[key]`` is still that
+    value, and the output is the same bytes as without it.
     """
     if isinstance(obj, dict) and "provenance" not in obj:
         obj = {**obj, "provenance": provenance(_CURRENT_ARGS)}
-    sys.stdout.write(json.dumps(to_jsonable(obj), allow_nan=False) + "\n")
+    done = {k: t for k, (v, t) in (encoded or {}).items() if isinstance(obj, dict) and obj.get(k) is v}
+    if not done:
+        sys.stdout.write(json_text(obj) + "\n")
+        return
+    import secrets
+
+    marks = {k: f"railride-encoded-{k}-{secrets.token_hex(16)}" for k in done}
+    body = json_text({**obj, **marks})
+    for k, mark in marks.items():               # a JSON object's value is its own text: spliced whole
+        body = body.replace(json.dumps(mark), done[k], 1)
+    sys.stdout.write(body + "\n")
 
 
 def atomic_output(path, suffix: str | None = None, label: str = "file"):

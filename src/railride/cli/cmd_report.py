@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from .._errors import ParameterError
-from ._common import add_executor_options, add_json_option, emit_json, executor_from_args
+from ._common import add_executor_options, add_json_option, emit_json, executor_from_args, json_text
 
 #: The report's sections, in order (railride.report.study_report.STUDY_SECTIONS; kept here so that
 #: ``railride report --help`` imports nothing heavy).
@@ -78,11 +78,16 @@ def run(args):
     def progress(stage):
         bar(1, stage)
 
+    encoded = {}
+
+    def encode(study_dict):                 # the study's JSON (most of it) while Typst compiles the PDF
+        encoded["study"] = (study_dict, json_text(study_dict))
+
     # staged before the work: an unwritable directory is refused now, not after the report is built
     try:
         with atomic_outputs([(out, "--out", ".pdf")]) as (tmp,), executor_from_args(args) as ex:
             summary = build_study_report(study, tmp, sections=sections, progress=progress, executor=ex,
-                                         source_dir=args.source)
+                                         source_dir=args.source, meanwhile=encode if args.json else None)
     finally:
         bar.done()
     summary["path"] = str(out)
@@ -92,7 +97,7 @@ def run(args):
         summary["provenance"] = study_provenance(study)
     summary["seconds"] = time.perf_counter() - t0
     if args.json:
-        emit_json(summary)
+        emit_json(summary, encoded)
     else:
         print(f"wrote {summary['path']}: {summary['pages']} pages, {summary['figures']} figures, "
               f"sections {', '.join(summary['sections'])} ({summary['seconds']:.0f} s)")

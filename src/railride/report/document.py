@@ -406,7 +406,7 @@ def _pages(pdf: bytes) -> int:
     return max(counts) if counts else len(re.findall(rb"/Type\s*/Page\b", pdf))
 
 
-def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
+def write_pdf(doc: Document, out_path, footer: str, source_dir=None, meanwhile=None) -> int:
     """Compile a :class:`Document` to PDF, atomically; optionally keep its editable source.
 
     Parameters
@@ -420,6 +420,10 @@ def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
     source_dir : str or Path, optional
         Folder (created if needed) that receives ``report.typ`` and the
         figure files; ``typst compile report.typ`` there gives the same PDF.
+    meanwhile : callable, optional
+        Called (without arguments) in this thread while Typst compiles the
+        PDF in another: the compiler releases the GIL, so that other work,
+        e.g. encoding a result's JSON, takes no extra time.
 
     Returns
     -------
@@ -450,7 +454,7 @@ def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
         for name, data in doc.rendered_figures():
             (tmp / name).write_bytes(data)
         try:
-            pdf = typst.compile(str(tmp / "report.typ"), root=str(tmp), ignore_system_fonts=True)
+            pdf = _compile(typst, tmp / "report.typ", meanwhile)
         except typst.TypstError as exc:     # a bug of the writer, never the user's text (escaped)
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
             raise ReportError(f"out {str(out_path)!r}: the Typst compiler refused the report's source "
@@ -463,6 +467,34 @@ def write_pdf(doc: Document, out_path, footer: str, source_dir=None) -> int:
             for f in tmp.iterdir():
                 shutil.copyfile(f, dest / f.name)
     return _pages(pdf)
+
+
+def _compile(typst, source: Path, meanwhile=None) -> bytes:
+    """The PDF of a Typst source; ``meanwhile()`` runs here while a thread compiles it."""
+    def run():
+        return typst.compile(str(source), root=str(source.parent), ignore_system_fonts=True)
+
+    if meanwhile is None:
+        return run()
+    import threading
+
+    done: dict = {}
+
+    def compile_it():
+        try:
+            done["pdf"] = run()
+        except BaseException as exc:        # noqa: BLE001 - raised again in the calling thread
+            done["error"] = exc
+
+    worker = threading.Thread(target=compile_it, name="railride-typst", daemon=True)
+    worker.start()
+    try:
+        meanwhile()
+    finally:
+        worker.join()
+    if "error" in done:
+        raise done["error"]
+    return done["pdf"]
 
 
 def generated_utc() -> str:

@@ -735,7 +735,22 @@ def study_document(res, sections=None, progress=None, executor=None) -> tuple[Do
     return doc, chosen
 
 
-def build_study_report(study, out_path, sections=None, progress=None, executor=None, source_dir=None) -> dict:
+def _import_for_workers() -> None:
+    """Import what the report's tasks and figures need before a process pool forks its workers.
+
+    python-control (the frequency responses, the controller designs, with
+    scipy.signal) and matplotlib's pyplot take about 1.5 s to import. This
+    process imports them for itself anyway; imported before the pool's
+    first task, they come with every forked worker, which would otherwise
+    import them again, each, in the middle of its tasks.
+    """
+    import matplotlib.pyplot  # noqa: F401
+
+    from ..analysis import frequency_response  # noqa: F401 - python-control and scipy.signal
+
+
+def build_study_report(study, out_path, sections=None, progress=None, executor=None, source_dir=None,
+                       meanwhile=None) -> dict:
     """Evaluate a study and write its PDF report atomically.
 
     Parameters
@@ -755,6 +770,10 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     source_dir : str or Path, optional
         Also write the editable Typst source (``report.typ``) and its
         figures there; ``typst compile report.typ`` gives the same PDF.
+    meanwhile : callable, optional
+        ``meanwhile(study_dict)``, called with the result's ``"study"`` while
+        Typst compiles the PDF in another thread (the command line encodes
+        the JSON then).
 
     Returns
     -------
@@ -779,15 +798,19 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     if not parent.is_dir():
         raise ParameterError(f"out: directory {str(parent)!r} does not exist")
     parts = None if sections is None else set().union(*[_NEEDS.get(x, set()) for x in sections])
+    from .._executors import in_other_processes
+
+    if in_other_processes(executor) and not isinstance(study, StudyResult):
+        _import_for_workers()
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,
         parts=parts)
-    from .._executors import in_other_processes
-
     # figures are drawn on the executor only where its tasks run in processes (matplotlib is
     # not thread-safe)
-    doc, chosen = study_document(res, sections, progress, executor if in_other_processes(executor) else None)
+    drawing = executor if in_other_processes(executor) else None
+    doc, chosen = study_document(res, sections, progress, drawing)
     study_dict = res.to_dict()              # while the executor draws the figures
-    pages = write_pdf(doc, out_path, f"railride — {res.study.title}", source_dir=source_dir)
+    pages = write_pdf(doc, out_path, f"railride — {res.study.title}", source_dir=source_dir,
+                      meanwhile=None if meanwhile is None else (lambda: meanwhile(study_dict)))
     return {"path": str(out_path), "sections": chosen, "pages": pages, "figures": len(doc.figures),
             "study": study_dict, "source": None if source_dir is None else str(source_dir)}

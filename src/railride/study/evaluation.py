@@ -711,6 +711,18 @@ def _submit(executor, fn, *args, **kwargs):
     return executor.submit(fn, *args, **kwargs)
 
 
+def _submit_here(executor, fn, *args, **kwargs):
+    """As :func:`_submit`, kept in this process where the executor allows it (:class:`~railride._executors.CallerRuns`).
+
+    For the tasks that need python-control (the controller designs, the
+    paper's reproduction): this process imports it for them, and the
+    workers, forked before, need not.
+    """
+    if hasattr(executor, "submit_here"):
+        return executor.submit_here(fn, *args, **kwargs)
+    return _submit(executor, fn, *args, **kwargs)
+
+
 def _active_design(plant, controller, cost, track, speed, budget, outputs):
     """One active design evaluated: ``(ActiveEvaluation or None, note)``; controller None: the passive one."""
     from ..active.evaluation import evaluate_controller
@@ -744,9 +756,9 @@ def _active_submit(study: Study, params, executor=None) -> list:
         except ControllerError as exc:
             out.append((layout, str(exc), None, runs))
             continue
-        tasks = [(label, c, _submit(executor, _active_design, plant, c, cost, track, speed, spec.force_budget_n,
-                                    shown)) for label, c, cost in runs]
-        out.append((layout, "", _submit(executor, _active_design, plant, None, None, track, speed, None, shown),
+        tasks = [(label, c, _submit_here(executor, _active_design, plant, c, cost, track, speed,
+                                         spec.force_budget_n, shown)) for label, c, cost in runs]
+        out.append((layout, "", _submit_here(executor, _active_design, plant, None, None, track, speed, None, shown),
                     tasks))
     return out
 
@@ -883,7 +895,8 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     # speed (needed first here), the spectra, the active designs; this process meanwhile computes
     # the comfort values the curves do not hold. Serially each part is computed where its result
     # is asked for, in the order as before: the numbers and the progress calls are the same.
-    paper_tasks = [_submit(executor, fn, study.vehicle, **options) for fn, options in _PAPER_PARTS] \
+    paper_tasks = [(_submit if fn is _audit else _submit_here)(executor, fn, study.vehicle, **options)
+                   for fn, options in _PAPER_PARTS] \
         if study.includes_reproduction and "paper" in parts else None
     opt_task = _submit(executor, _optimization_part, study, params[study.designs[0].name]) \
         if study.optimization is not None and "optimization" in parts else None

@@ -446,8 +446,7 @@ class ActiveSpec:
     force_budget_n: float = 3000.0
 
     def __post_init__(self):
-        from ..active.plants import ACTUATOR_LAYOUTS
-        from ..active.tuning import CONTROLLERS
+        from ..active.names import ACTUATOR_LAYOUTS, CONTROLLERS
 
         object.__setattr__(self, "layouts", _names(self.layouts, "active layouts", tuple(ACTUATOR_LAYOUTS),
                                                    what="layout"))
@@ -761,8 +760,7 @@ def study_from_dict(data: dict, base_dir: Path | str = ".", source: str = "study
     if "active" in data:
         a = _table(data["active"], f"{source} [active]")
         _unknown(a, {"layouts", "controllers", "force_budget_n"}, f"{source} [active]")
-        from ..active.plants import ACTUATOR_LAYOUTS
-        from ..active.tuning import CONTROLLERS
+        from ..active.names import ACTUATOR_LAYOUTS, CONTROLLERS
 
         layouts = _names(a.get("layouts", ["secondary-vertical"]), f"{source} [active] layouts",
                          tuple(ACTUATOR_LAYOUTS), what="layout")
