@@ -19,11 +19,14 @@ wall time and CPU time), the parallel run (median wall time, CPU time of the
 main process and of its workers), the speed-up (serial / parallel wall
 time) with the target (at least 1.6 on 2 cores) and PASS / NOT MET, and
 whether the output is the same as the serial one (the sweep's JSON byte for
-byte; the report's JSON without its ``seconds`` and ``path``). The last
-column estimates the speed-up on N idle cores from the CPU times: serial CPU
-/ (main CPU + workers' CPU / N), which assumes the main process and the
-workers never overlap (conservative). On a loaded machine (load average
-above the cores) the wall-time verdict is not meaningful; the script says so.
+byte; the report's JSON without its ``seconds`` and ``path``). ``--workers
+N`` is N processes that compute: the command's own and N - 1 forked
+workers (:class:`railride._executors.CallerRuns`). The last column bounds
+the speed-up on N idle cores from the CPU times: serial CPU / ((main CPU +
+workers' CPU) / N), the speed-up if the N processes were busy all the time;
+wall time above that is time a process waited (the start, the document, the
+PDF). On a loaded machine (load average above the cores) the wall-time
+verdict is not meaningful; the script says so.
 """
 
 from __future__ import annotations
@@ -69,7 +72,7 @@ def measure(name, workers=2, repeats=3, study=STUDY, src=None):
     own, kids = median([r.self_cpu_s for r in pooled]), median([r.children_cpu_s for r in pooled])
     return {"name": name, "workers": workers, "serial_s": sw, "serial_cpu_s": scpu, "parallel_s": pw,
             "parallel_self_cpu_s": own, "parallel_workers_cpu_s": kids, "speedup": sw / pw,
-            "cpu_estimate": scpu / (own + kids / workers), "identical": identical, "repeats": repeats}
+            "cpu_estimate": scpu / ((own + kids) / workers), "identical": identical, "repeats": repeats}
 
 
 def verdict(info) -> str:
@@ -82,7 +85,7 @@ def line(info) -> str:
     return (f"serial {info['serial_s']:.2f} s (CPU {info['serial_cpu_s']:.2f} s), --workers {info['workers']} "
             f"{info['parallel_s']:.2f} s (CPU {info['parallel_self_cpu_s']:.2f} s main + "
             f"{info['parallel_workers_cpu_s']:.2f} s workers): x{info['speedup']:.2f} "
-            f"(CPU estimate on idle cores x{info['cpu_estimate']:.2f}); "
+            f"(bound from the CPU times x{info['cpu_estimate']:.2f}); "
             f"{'identical' if info['identical'] else 'DIFFERENT'} output")
 
 

@@ -263,7 +263,11 @@ def _warnings(problem, best_x, feasible, at_bound, gain_pct, significance_pct, b
                    f"RMS, below the {significance_pct:g} % significance threshold{ref}: the optimum is not "
                    f"a meaningful improvement.")
     k1x = float(problem.theta(best_x)[0, 0])
-    if k1x <= 0:
+    # k_1x comes from the first variable (the primary weight or k_1x's own): on a lower bound of 0 within the
+    # tolerance of at_bound (an optimizer stops some 1e-16 inside it), the stiffness is zero
+    n0, (lo0, hi0) = problem.names[0], problem.bounds[0]
+    on_zero = n0 in ("primary", "k_1x") and lo0 == 0 and n0 in at_bound and abs(best_x[0] - lo0) <= abs(hi0 - best_x[0])
+    if k1x <= 0 or on_zero:
         out.append("The optimum has zero primary longitudinal stiffness (k_1x = 0 N/m): the wheelsets have no "
                    "longitudinal guidance, which no running vehicle can have; set a minimum "
                    "(min_stiffness={'k_1x': ...}, CLI --min-k1x).")

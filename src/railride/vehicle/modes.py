@@ -292,6 +292,66 @@ def _span_repeated_roots(A, lam, xr, skip, energy_map):
     return xr
 
 
+#: Newton steps of :func:`_refined_roots` per eigenvalue.
+REFINE_STEPS = 2
+
+
+def _qep_residual(l, u, Kr, Cr, scale) -> float:
+    """Backward error of ``(l, u)`` for ``(l^2 I + l Cr + Kr) u = 0``: residual over the pencil's size."""
+    r = (l * l) * u + l * (Cr @ u) + Kr @ u
+    return float(np.linalg.norm(r) / (scale(l) * np.linalg.norm(u)))
+
+
+def _refined_roots(lam, U, Kr, Cr, skip) -> np.ndarray:
+    """The eigenvalues refined on the quadratic problem ``(l^2 I + l Cr + Kr) u = 0`` itself.
+
+    ``eig`` of the first-order matrix resolves a slow root beside a fast
+    one only to about eps times their ratio (1.7e-5 relative on the car-body
+    pitch of a vehicle with I_b = 1e-6 kg m^2, whose bogie pitch roots are at
+    3e11 1/s). Each root (but those in ``skip``, the zero ones) gets
+    :data:`REFINE_STEPS` steps of one inverse iteration on its vector and
+    the two-sided Rayleigh quotient (``Kr`` and ``Cr`` are symmetric, so the
+    left vector of the quadratic problem is ``u`` itself):
+    ``l <- l - u^T Q(l) u / u^T Q'(l) u``. A step is kept only where it
+    lowers the backward error and keeps the sign of the imaginary part (a
+    pair stays a pair, a real root real), so a root ``eig`` got right is
+    left as it was.
+    """
+    norm_k, norm_c = np.linalg.norm(Kr, 2), np.linalg.norm(Cr, 2)
+
+    def scale(l):
+        return abs(l) ** 2 + abs(l) * norm_c + norm_k
+
+    eye = np.eye(Kr.shape[0])
+    out = np.array(lam, dtype=complex)
+    for i in range(out.size):
+        if i in skip or not np.isfinite(out[i]):
+            continue
+        l, u = complex(out[i]), np.asarray(U[:, i], dtype=complex)
+        best = _qep_residual(l, u, Kr, Cr, scale)
+        for _ in range(REFINE_STEPS):
+            Q = (l * l) * eye + l * Cr + Kr
+            try:
+                z = np.linalg.solve(Q, u)
+            except np.linalg.LinAlgError:
+                z = u
+            if not np.all(np.isfinite(z)) or not np.linalg.norm(z) > 0:
+                break
+            z = z / np.linalg.norm(z)
+            den = z @ ((2 * l) * z + Cr @ z)
+            if den == 0:
+                break
+            step = l - (z @ ((l * l) * z + l * (Cr @ z) + Kr @ z)) / den
+            if not np.isfinite(step) or np.sign(step.imag) != np.sign(l.imag):
+                break
+            res = _qep_residual(step, z, Kr, Cr, scale)
+            if not res < best:
+                break
+            l, u, best = step, z, res
+        out[i] = l
+    return out
+
+
 def modal_analysis(model) -> ModalAnalysis:
     """Compute the modes of a :class:`~railride.HalfVehicle`.
 
@@ -386,6 +446,7 @@ def modal_analysis(model) -> ModalAnalysis:
     yx = np.abs(np.einsum("ij,ij->j", yl.conj(), xb))
     kappa = np.linalg.norm(yl, axis=0) * np.linalg.norm(xb, axis=0) / np.maximum(yx, 1e-300)
     xr = _span_repeated_roots(A, lam, xr, zero_idx, np.sqrt(Md)[:, None] * (back @ Q))
+    lam = _refined_roots(lam, xr[:m], Kr, Cr, zero_idx)
     used = 0
     for i in range(lam.size):
         if i in zero_idx:
