@@ -296,6 +296,11 @@ def _span_repeated_roots(A, lam, xr, skip, energy_map):
 REFINE_STEPS = 2
 
 
+def _tie(x: float) -> float:
+    """``x`` to 10 significant digits (a sort key under which rounding-level differences tie)."""
+    return float(f"{x:.10g}") if np.isfinite(x) else x
+
+
 def _qep_residual(l, u, Kr, Cr, scale) -> float:
     """Backward error of ``(l, u)`` for ``(l^2 I + l Cr + Kr) u = 0``: residual over the pencil's size."""
     r = (l * l) * u + l * (Cr @ u) + Kr @ u
@@ -476,8 +481,10 @@ def modal_analysis(model) -> ModalAnalysis:
         raise ModelError(f"modal analysis: {used} of the {2 * n} eigenvalues accounted for; the modal "
                          f"classification failed for these parameters")
     rank = {k: i for i, k in enumerate(MODE_KINDS)}
+    # frequencies (time constants) equal to 10 significant digits tie, and go in the DOFs' order: the two
+    # bogies' pitch modes of a symmetric vehicle are one repeated root, split only by rounding
     modes.sort(key=lambda md: (rank[md.kind],
-                               md.frequency_hz if md.kind == "oscillatory" else
-                               (-md.time_constant_s if md.kind == "real" else 0.0),
+                               _tie(md.frequency_hz if md.kind == "oscillatory" else
+                                    (-md.time_constant_s if md.kind == "real" else 0.0)),
                                dofs.index(md.dominant_dof)))
     return ModalAnalysis(tuple(modes), model.formulation)
