@@ -9,6 +9,8 @@ Workloads (each run a fresh ``railride`` process):
 
 - ``sweep``: ``railride sweep --primary 0:3:201 --secondary 0:3:201 --case
   track --json`` (40,401 designs, the residue engine);
+- ``sweep-large`` (only when asked for): the same at 401 x 401 (160,801
+  designs), without a target, to show how the speed-up grows with the work;
 - ``report``: ``railride report STUDY --json`` (default STUDY:
   ``benchmarks/studies/five-designs.toml``: five designs, three speeds, an
   optimization and two active layouts).
@@ -43,6 +45,8 @@ from _timing import ROOT, env_for, median, run_cli  # noqa: E402
 
 TARGET = 1.6
 SWEEP = ["sweep", "--primary", "0:3:201", "--secondary", "0:3:201", "--case", "track", "--json"]
+#: A sweep four times as large (no target: it shows how the speed-up grows with the work)
+SWEEP_LARGE = ["sweep", "--primary", "0:3:401", "--secondary", "0:3:401", "--case", "track", "--json"]
 STUDY = ROOT / "benchmarks" / "studies" / "five-designs.toml"
 
 
@@ -55,8 +59,8 @@ def measure(name, workers=2, repeats=3, study=STUDY, src=None):
     """Serial and parallel runs of one workload, alternating: a dict of the figures."""
     env = env_for(src)
     with tempfile.TemporaryDirectory() as tmp:
-        if name == "sweep":
-            argv, same = SWEEP, (lambda a, b: a == b)
+        if name in ("sweep", "sweep-large"):
+            argv, same = (SWEEP if name == "sweep" else SWEEP_LARGE), (lambda a, b: a == b)
         else:
             argv = ["report", str(Path(study).resolve()), "--out", str(Path(tmp) / "r.pdf"), "--json"]
             same = lambda a, b: _report_numbers(a) == _report_numbers(b)  # noqa: E731
@@ -78,6 +82,8 @@ def measure(name, workers=2, repeats=3, study=STUDY, src=None):
 def verdict(info) -> str:
     if not info["identical"]:
         return "NOT MET (output differs)"
+    if info["name"] == "sweep-large":
+        return "measured"
     return "PASS" if info["speedup"] >= TARGET else "NOT MET"
 
 
@@ -93,7 +99,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3, help="runs of each (median; default 3)")
     ap.add_argument("--workers", type=int, default=2, help="the parallel runs' --workers (default 2)")
-    ap.add_argument("--only", default="sweep,report", help="comma list of sweep, report")
+    ap.add_argument("--only", default="sweep,report", help="comma list of sweep, report, sweep-large")
     ap.add_argument("--study", default=str(STUDY), help="the study of the report workload")
     ap.add_argument("--src", default=None, help="source tree to time (default this checkout's src)")
     args = ap.parse_args(argv)
@@ -102,7 +108,8 @@ def main(argv=None) -> int:
           + ("  (loaded: the wall-time verdicts need a quiet machine)" if load > (os.cpu_count() or 1) else ""))
     for name in [n.strip() for n in args.only.split(",") if n.strip()]:
         info = measure(name, args.workers, args.repeats, args.study, args.src)
-        print(f"{name:<7} target x{TARGET:g}  {verdict(info):<8}  {line(info)}", flush=True)
+        print(f"{name:<11} target {'-' if name == 'sweep-large' else f'x{TARGET:g}':<5} {verdict(info):<8}  {line(info)}",
+              flush=True)
     return 0
 
 

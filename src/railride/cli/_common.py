@@ -684,8 +684,8 @@ def add_executor_options(p, what: str = "the designs"):
     """
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", type=int, default=None, metavar="N",
-                   help=f"evaluate {what} in N local processes, one BLAS thread each (1 to the number of "
-                        "CPUs; default: serial)")
+                   help=f"evaluate {what} in N local processes, this one and N - 1 forked workers, one BLAS "
+                        "thread each (1 to the number of CPUs; default: serial)")
     from .._executors import scheduler_address
 
     g.add_argument("--scheduler", metavar="ADDRESS", type=scheduler_address,
