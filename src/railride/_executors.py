@@ -137,11 +137,16 @@ def _shared_call(token, payload, method, chunk):
     if obj is None:
         import pickle
 
-        obj = pickle.loads(payload)
-        while len(_SHARED) >= _SHARED_KEEP:
-            _SHARED.pop(next(iter(_SHARED)), None)
-        _SHARED[key] = obj
+        obj = _keep(key, pickle.loads(payload))
     return getattr(obj, method)(chunk)
+
+
+def _keep(key, obj):
+    """``obj`` kept in :data:`_SHARED` under ``key`` (the oldest dropped beyond :data:`_SHARED_KEEP`)."""
+    while len(_SHARED) >= _SHARED_KEEP:
+        _SHARED.pop(next(iter(_SHARED)), None)
+    _SHARED[key] = obj
+    return obj
 
 
 def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) -> list:
@@ -189,9 +194,7 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
         out.append(getattr(obj, method)(chunks[0]))
         if progress is not None:
             progress(1 if sizes is None else sizes[0])
-        while len(_SHARED) >= _SHARED_KEEP:
-            _SHARED.pop(next(iter(_SHARED)), None)
-        _SHARED[(token, threading.get_ident())] = obj
+        _keep((token, threading.get_ident()), obj)
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks[len(out):]]
     try:
@@ -386,9 +389,6 @@ class CallerRuns:
         task = _Task(self, fn, args, kwargs)
         self._here.append(task)
         return task
-
-    def shutdown(self, wait=True, **kwargs):
-        return self._pool.shutdown(wait=wait, **kwargs)
 
     def _feed(self) -> None:
         """Give the pool the next tasks while it has a worker without one (under the lock)."""

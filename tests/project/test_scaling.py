@@ -426,6 +426,7 @@ def test_emit_json_with_a_value_encoded_beforehand_writes_the_same_bytes(capsys)
     obj = {"path": "r.pdf", "study": study, "pages": 3, "provenance": {"v": 1}}
     emit_json(obj)
     plain = capsys.readouterr().out
+    assert json.loads(plain)["study"] == {"x": [1.5, None, 2.0], "s": 'a "quoted" \u00e9', "n": {"k": [1, 2]}}
     emit_json(obj, {"study": (study, json_text(study))})
     assert capsys.readouterr().out == plain
     emit_json({**obj, "study": {"other": 1}}, {"study": (study, json_text(study))})   # not that value: not used

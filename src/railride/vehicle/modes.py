@@ -301,10 +301,14 @@ def _tie(x: float) -> float:
     return float(f"{x:.10g}") if np.isfinite(x) else x
 
 
+def _qep_apply(l, u, Kr, Cr):
+    """``(l^2 I + l Cr + Kr) u``."""
+    return (l * l) * u + l * (Cr @ u) + Kr @ u
+
+
 def _qep_residual(l, u, Kr, Cr, scale) -> float:
     """Backward error of ``(l, u)`` for ``(l^2 I + l Cr + Kr) u = 0``: residual over the pencil's size."""
-    r = (l * l) * u + l * (Cr @ u) + Kr @ u
-    return float(np.linalg.norm(r) / (scale(l) * np.linalg.norm(u)))
+    return float(np.linalg.norm(_qep_apply(l, u, Kr, Cr)) / (scale(l) * np.linalg.norm(u)))
 
 
 def _refined_roots(lam, U, Kr, Cr, skip) -> np.ndarray:
@@ -346,7 +350,7 @@ def _refined_roots(lam, U, Kr, Cr, skip) -> np.ndarray:
             den = z @ ((2 * l) * z + Cr @ z)
             if den == 0:
                 break
-            step = l - (z @ ((l * l) * z + l * (Cr @ z) + Kr @ z)) / den
+            step = l - (z @ _qep_apply(l, z, Kr, Cr)) / den
             if not np.isfinite(step) or np.sign(step.imag) != np.sign(l.imag):
                 break
             res = _qep_residual(step, z, Kr, Cr, scale)
