@@ -336,8 +336,14 @@ def tf_realization(num, den, what: str = "filter", error: type = ModelError):
     Returns
     -------
     tuple of numpy.ndarray
-        Controllable canonical form of :func:`scipy.signal.tf2ss`; a
-        constant gives zero states.
+        The controllable canonical form that :func:`scipy.signal.tf2ss`
+        returns, computed the same way: with ``a = den / den[0]`` and ``b =
+        num / den[0]`` padded to its length, ``A``'s first row is
+        ``-a[1:]``, with ones below the diagonal, ``B = e_1``, ``C = b[1:] -
+        b[0] a[1:]``, ``D = b[0]``. Unlike ``tf2ss``, a tiny but nonzero
+        leading numerator coefficient is kept. scipy.signal is not imported
+        (it takes longer to import than a sweep's set-up). A constant gives
+        zero states.
 
     Raises
     ------
@@ -351,9 +357,15 @@ def tf_realization(num, den, what: str = "filter", error: type = ModelError):
     if den.size == 1:
         gain = num[-1] / den[0] if num.size else 0.0
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[gain]])
-    import scipy.signal                   # here: scipy.signal costs more to import than all the rest
-
-    return scipy.signal.tf2ss(num, den)
+    # The form scipy.signal.tf2ss returns, by its own arithmetic (the tests compare the two bit for
+    # bit): importing scipy.signal (0.7 s, scipy.stats with it) would cost more than the rest of a
+    # sweep's or a report worker's set-up, for the companion matrix of a section of order 1 to 4.
+    num, den = num / den[0], den / den[0]
+    b = np.concatenate([np.zeros(den.size - num.size), num])
+    A = np.vstack([-den[None, 1:], np.eye(den.size - 2, den.size - 1)])
+    B = np.eye(den.size - 1, 1)
+    C = b[None, 1:] - np.outer(b[:1], den[1:])
+    return A, B, C, b[:1].reshape(1, 1)
 
 
 def cascade_realization(sections, what: str = "filter", error: type = ModelError):

@@ -289,3 +289,29 @@ def test_check_grid():
     for bad in ([1.0], [2.0, 1.0], [-1.0, 1.0], [[0.0, 1.0]]):
         with pytest.raises(ParameterError, match="frequency_hz: expected an increasing grid"):
             check_grid(bad)
+
+
+def _all_weighting_sections():
+    from railride.comfort import filters
+
+    return [(np.asarray(sec.b, float), np.asarray(sec.a, float))
+            for name in filters.weighting_names() for sec in filters.analog_sections(name)]
+
+
+def test_tf_realization_is_scipy_tf2ss_bit_for_bit():
+    # the reference is scipy.signal.tf2ss itself: every section of every weighting, and random
+    # proper sections of order 1 to 6 (numerator of every length up to the denominator's)
+    import scipy.signal
+
+    rng = np.random.default_rng(7)
+    cases = _all_weighting_sections()
+    for n in range(2, 8):
+        for m in range(1, n + 1):
+            cases.append((rng.normal(size=m) * 10.0 ** rng.uniform(-3, 3), rng.normal(size=n) * 10.0 ** rng.uniform(-3, 3)))
+    assert len(cases) > 30
+    for b, a in cases:
+        got = _lti.tf_realization(b, a)
+        ref = scipy.signal.tf2ss(b, a)
+        for g, r in zip(got, ref):
+            assert g.shape == r.shape and g.dtype == np.float64
+            assert np.array_equal(g, r), (b, a)

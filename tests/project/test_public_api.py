@@ -126,7 +126,7 @@ def test_import_is_light(statement):
 
 def test_import_light_check_can_fail():
     # a module that imports python-control (and scipy) at its top
-    code = (f"import railride.analysis.frequency_response\nimport sys\n"
+    code = (f"import railride.active.lqr\nimport sys\n"
             f"print(','.join(m for m in {HEAVY!r} if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert "control" in out.stdout and "scipy" in out.stdout

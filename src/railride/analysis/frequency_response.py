@@ -6,9 +6,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
-import control
 import numpy as np
-import scipy.linalg as sla
 from .._defaults import default_frequency_grid
 from .._errors import ArgumentTypeError, ModelError, ParameterError, TrackError
 from .._results import plain
@@ -44,6 +42,9 @@ def h2_norm(sys) -> float:
         part; ``inf`` (with a RuntimeWarning) if ``D != 0`` or a marginal or
         unstable mode remains.
     """
+    import control                      # here: a transmissibility needs neither it nor scipy
+    import scipy.linalg as sla
+
     if isinstance(sys, control.TransferFunction):
         sys = control.ss(sys)
     if not isinstance(sys, control.StateSpace) or sys.isdtime(strict=True):

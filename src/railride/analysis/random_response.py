@@ -41,7 +41,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 import numpy as np
-import scipy.linalg as sla
 from .._defaults import default_frequency_grid
 from .._errors import ArgumentTypeError, ParameterError, TrackError
 from .._limits import MAX_SPEEDS, check_count
@@ -347,6 +346,8 @@ def _require_rational(spec, method):
 
 def _covariance_variance(plant, spec, speed_kmh, wt) -> float:
     """Exact lagged-covariance variance (Lyapunov + matrix exponentials)."""
+    import scipy.linalg as sla
+
     _require_rational(spec, "covariance")
     Ax, Bx, H = _stacked(plant, spec, speed_kmh, wt)
     P = sla.solve_continuous_lyapunov(Ax, -Bx @ Bx.T)
@@ -369,6 +370,7 @@ def _pade_variance(plant, spec, speed_kmh, wt, order) -> float:
                              f"unreliable), got {order!r}")
     Ax, Bx, H = _stacked(plant, spec, speed_kmh, wt)
     tau = plant.wheel_delays(speed_kmh)
+    import scipy.linalg as sla
     import scipy.signal as ss
 
     N = Ax.shape[0]

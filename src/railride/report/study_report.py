@@ -735,20 +735,6 @@ def study_document(res, sections=None, progress=None, executor=None) -> tuple[Do
     return doc, chosen
 
 
-def _import_for_workers() -> None:
-    """Import what the report's tasks and figures need before a process pool forks its workers.
-
-    python-control (the frequency responses, the controller designs, with
-    scipy.signal) and matplotlib's pyplot take about 1.5 s to import. This
-    process imports them for itself anyway; imported before the pool's
-    first task, they come with every forked worker, which would otherwise
-    import them again, each, in the middle of its tasks.
-    """
-    import matplotlib.pyplot  # noqa: F401
-
-    from ..analysis import frequency_response  # noqa: F401 - python-control and scipy.signal
-
-
 def build_study_report(study, out_path, sections=None, progress=None, executor=None, source_dir=None,
                        meanwhile=None) -> dict:
     """Evaluate a study and write its PDF report atomically.
@@ -800,8 +786,6 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     parts = None if sections is None else set().union(*[_NEEDS.get(x, set()) for x in sections])
     from .._executors import in_other_processes
 
-    if in_other_processes(executor) and not isinstance(study, StudyResult):
-        _import_for_workers()
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,
         parts=parts)
