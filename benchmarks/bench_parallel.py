@@ -2,7 +2,7 @@
 
 Usage (repository root)::
 
-    .venv/bin/python benchmarks/bench_parallel.py [--repeats 3] [--workers 2] [--only sweep,report]
+    .venv/bin/python benchmarks/bench_parallel.py [--repeats 5] [--workers 2] [--only sweep,report]
                                                   [--study FILE.toml] [--src DIR]
 
 Workloads (each run a fresh ``railride`` process):
@@ -15,20 +15,29 @@ Workloads (each run a fresh ``railride`` process):
   ``benchmarks/studies/five-designs.toml``: five designs, three speeds, an
   optimization and two active layouts).
 
-Serial and parallel runs alternate ``--repeats`` times, so a change of the
-machine's load hits both. Printed per workload: the serial baseline (median
-wall time and CPU time), the parallel run (median wall time, CPU time of the
-main process and of its workers), the speed-up (serial / parallel wall
-time) with the target (at least 1.6 on 2 cores) and PASS / NOT MET, and
-whether the output is the same as the serial one (the sweep's JSON byte for
-byte; the report's JSON without its ``seconds`` and ``path``). ``--workers
-N`` is N processes that compute: the command's own and N - 1 forked
-workers (:class:`railride._executors.CallerRuns`). The last column bounds
-the speed-up on N idle cores from the CPU times: serial CPU / ((main CPU +
-workers' CPU) / N), the speed-up if the N processes were busy all the time;
-wall time above that is time a process waited (the start, the document, the
-PDF). On a loaded machine (load average above the cores) the wall-time
-verdict is not meaningful; the script says so.
+Serial and parallel runs alternate ``--repeats`` times (default 5), so a
+change of the machine's load hits both. The speed-up is the fastest serial
+run over the fastest parallel one, as :mod:`timeit` advises: the slower runs
+are slowed by other work on the machine, not by railride. This matters here:
+the virtual machines these benchmarks run on share their host, and a fixed
+pure-Python loop, timed before every run (the ``host`` figure), takes up to
+1.8 times as long from one second to the next with nothing else running in
+the machine. The median of the pairs' ratios is printed beside it.
+
+Printed per workload: the serial baseline (fastest and median wall time,
+CPU time), the parallel run (fastest and median wall time, CPU time of the
+main process and of its workers), the speed-up with the target (at least
+1.6 on 2 cores) and PASS / NOT MET, and whether the output is the same as
+the serial one (the sweep's JSON byte for byte; the report's JSON without
+its ``seconds`` and ``path``). ``--workers N`` is N processes that compute:
+the command's own and N - 1 forked workers
+(:class:`railride._executors.CallerRuns`). The bound from the CPU times is
+serial CPU / ((main CPU + workers' CPU) / N), the speed-up if the N
+processes were busy all the time; wall time above that is time a process
+waited (the start, the PDF). The host figure is the slowest over the
+fastest of the probe loops: near 1 on a steady host; above about 1.3 the
+medians mean little. On a loaded machine (load average above the cores) no
+verdict is meaningful; the script says so.
 """
 
 from __future__ import annotations
@@ -38,6 +47,7 @@ import json
 import os
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -55,7 +65,17 @@ def _report_numbers(stdout: bytes) -> dict:
     return {k: v for k, v in d.items() if k not in ("seconds", "path")}
 
 
-def measure(name, workers=2, repeats=3, study=STUDY, src=None):
+def host_probe_s() -> float:
+    """Seconds of a fixed pure-Python loop (the fastest of five): how fast the host runs right now."""
+    best = float("inf")
+    for _ in range(5):
+        t = time.perf_counter()
+        sum(range(300_000))
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def measure(name, workers=2, repeats=5, study=STUDY, src=None):
     """Serial and parallel runs of one workload, alternating: a dict of the figures."""
     env = env_for(src)
     with tempfile.TemporaryDirectory() as tmp:
@@ -64,19 +84,24 @@ def measure(name, workers=2, repeats=3, study=STUDY, src=None):
         else:
             argv = ["report", str(Path(study).resolve()), "--out", str(Path(tmp) / "r.pdf"), "--json"]
             same = lambda a, b: _report_numbers(a) == _report_numbers(b)  # noqa: E731
-        serial, pooled, identical = [], [], True
+        serial, pooled, probes, identical = [], [], [], True
         for _ in range(repeats):
+            probes.append(host_probe_s())
             s = run_cli(argv, env, cwd=tmp, keep_stdout=True)
+            probes.append(host_probe_s())
             p = run_cli(argv + ["--workers", str(workers)], env, cwd=tmp, keep_stdout=True)
             identical &= same(s.stdout, p.stdout)
             serial.append(s)
             pooled.append(p)
-    sw, pw = median([r.wall_s for r in serial]), median([r.wall_s for r in pooled])
+    sw, pw = [r.wall_s for r in serial], [r.wall_s for r in pooled]
     scpu = median([r.cpu_s for r in serial])
     own, kids = median([r.self_cpu_s for r in pooled]), median([r.children_cpu_s for r in pooled])
-    return {"name": name, "workers": workers, "serial_s": sw, "serial_cpu_s": scpu, "parallel_s": pw,
-            "parallel_self_cpu_s": own, "parallel_workers_cpu_s": kids, "speedup": sw / pw,
-            "cpu_estimate": scpu / ((own + kids) / workers), "identical": identical, "repeats": repeats}
+    return {"name": name, "workers": workers, "serial_s": min(sw), "serial_median_s": median(sw),
+            "serial_cpu_s": scpu, "parallel_s": min(pw), "parallel_median_s": median(pw),
+            "parallel_self_cpu_s": own, "parallel_workers_cpu_s": kids, "speedup": min(sw) / min(pw),
+            "median_pair_speedup": median([a / b for a, b in zip(sw, pw)]),
+            "cpu_estimate": scpu / ((own + kids) / workers), "host_spread": max(probes) / min(probes),
+            "identical": identical, "repeats": repeats}
 
 
 def verdict(info) -> str:
@@ -88,16 +113,17 @@ def verdict(info) -> str:
 
 
 def line(info) -> str:
-    return (f"serial {info['serial_s']:.2f} s (CPU {info['serial_cpu_s']:.2f} s), --workers {info['workers']} "
-            f"{info['parallel_s']:.2f} s (CPU {info['parallel_self_cpu_s']:.2f} s main + "
-            f"{info['parallel_workers_cpu_s']:.2f} s workers): x{info['speedup']:.2f} "
-            f"(bound from the CPU times x{info['cpu_estimate']:.2f}); "
+    return (f"serial {info['serial_s']:.2f} s (median {info['serial_median_s']:.2f}, CPU {info['serial_cpu_s']:.2f} s), "
+            f"--workers {info['workers']} {info['parallel_s']:.2f} s (median {info['parallel_median_s']:.2f}, CPU "
+            f"{info['parallel_self_cpu_s']:.2f} s main + {info['parallel_workers_cpu_s']:.2f} s workers): "
+            f"x{info['speedup']:.2f} fastest/fastest of {info['repeats']}, x{info['median_pair_speedup']:.2f} median "
+            f"pair (bound from the CPU times x{info['cpu_estimate']:.2f}; host x{info['host_spread']:.2f}); "
             f"{'identical' if info['identical'] else 'DIFFERENT'} output")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=3, help="runs of each (median; default 3)")
+    ap.add_argument("--repeats", type=int, default=5, help="runs of each (default 5)")
     ap.add_argument("--workers", type=int, default=2, help="the parallel runs' --workers (default 2)")
     ap.add_argument("--only", default="sweep,report", help="comma list of sweep, report, sweep-large")
     ap.add_argument("--study", default=str(STUDY), help="the study of the report workload")

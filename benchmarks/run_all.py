@@ -133,7 +133,7 @@ def _parallel(rows, quick):
     labels = {"sweep": "--workers 2: 201 x 201 track sweep", "report": "--workers 2: five-design study report"}
     for name in ("sweep", "report"):
         try:
-            info = measure(name, 2, 1 if quick else 3)
+            info = measure(name, 2, 1 if quick else 5)
         except RuntimeError as exc:
             rows.append((labels[name], f">= x{TARGET:g} serial", f"failed: {exc}", "NOT MET"))
             continue

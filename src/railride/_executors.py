@@ -332,7 +332,11 @@ def executor(workers: int | None = None, scheduler: str | None = None, timeout_s
 
     with ProcessPoolExecutor(max_workers=workers - 1, initializer=_worker_start, mp_context=_start_context()) as pool, \
             _one_blas_thread_here():
-        yield CallerRuns(pool, workers)
+        runs = CallerRuns(pool, workers)
+        try:
+            yield runs
+        finally:
+            runs._drop_idle()           # the block's work is done: no import for nothing before the shutdown
 
 
 class CallerRuns:
@@ -348,7 +352,9 @@ class CallerRuns:
     process, otherwise idle while the workers compute, is one of the
     workers; the work is shared as it finishes, however long each task is;
     and a task that needs a library only this process has imported
-    (python-control, for the controller designs) can be kept here. The
+    (python-control, for the controller designs) can be kept here; a
+    worker that has nothing to do takes a task of :meth:`submit_idle` (an
+    import later tasks need), if one is left. The
     tasks are the same functions of the same arguments wherever they run,
     so the numbers are the same.
 
@@ -374,6 +380,7 @@ class CallerRuns:
         self._lock = threading.RLock()  # the pool's result thread hands on the next task
         self._queue = collections.deque()   # tasks not yet started, for the pool or here
         self._here: list = []           # tasks for this process only, not yet run
+        self._idle: list = []           # (fn, args, kwargs) for a pool worker that finds no task waiting
         self._in_pool = 0
 
     def submit(self, fn, /, *args, **kwargs):
@@ -390,6 +397,25 @@ class CallerRuns:
         self._here.append(task)
         return task
 
+    def submit_idle(self, fn, /, *args, **kwargs) -> None:
+        """A task for a pool worker that has no task and finds none waiting, e.g. an import.
+
+        For work that later tasks would otherwise do first (importing what
+        the tasks import, or the plotting library before the figures are
+        drawn), in what would be idle time: at once if a worker is free and
+        the queue empty, else when a worker finishes a task and finds the
+        queue empty. Never run here; dropped if neither happens before the
+        block of :func:`executor` ends; no result (an error in it is ignored:
+        the later tasks do the same work themselves).
+        """
+        with self._lock:
+            self._idle.append((fn, args, kwargs))
+            self._feed_idle()
+
+    def _drop_idle(self) -> None:
+        with self._lock:
+            self._idle.clear()
+
     def _feed(self) -> None:
         """Give the pool the next tasks while it has a worker without one (under the lock)."""
         while self._in_pool < self.workers - 1 and self._queue:
@@ -403,10 +429,22 @@ class CallerRuns:
             task._future, self._in_pool = future, self._in_pool + 1
             future.add_done_callback(self._pool_done)
 
+    def _feed_idle(self) -> None:
+        """Give a free pool worker the oldest idle-time task if no task waits (under the lock)."""
+        if self._idle and not self._queue and self._in_pool < self.workers - 1:
+            fn, args, kwargs = self._idle.pop(0)
+            try:
+                future = self._pool.submit(fn, *args, **kwargs)
+            except RuntimeError:        # the pool is shutting down
+                return
+            self._in_pool += 1
+            future.add_done_callback(self._pool_done)
+
     def _pool_done(self, _future) -> None:
         with self._lock:
             self._in_pool -= 1
             self._feed()
+            self._feed_idle()
 
     def _take(self, task) -> bool:
         """Take ``task`` out of the queue to run it here: True if nobody has started it."""

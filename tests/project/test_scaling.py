@@ -337,6 +337,35 @@ def test_caller_runs_shares_the_tasks_with_its_pool():
             ex.submit_here(_slow_pid, "boom").result()
 
 
+def _mark_idle(path):
+    with open(path, "a") as f:
+        f.write(f"{os.getpid()}\n")
+
+
+def _wait_for_lines(path, n, timeout_s=10.0):
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    while (not path.exists() or len(path.read_text().split()) < n) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return path.read_text().split() if path.exists() else []
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_caller_runs_idle_task_goes_to_a_worker_with_nothing_to_do(tmp_path):
+    marks = tmp_path / "idle.txt"
+    with _executors.executor(workers=2) as ex:
+        ex.submit_idle(_mark_idle, marks)           # the worker is free and nothing waits: at once
+        worker = _wait_for_lines(marks, 1)
+        assert len(worker) == 1 and worker[0] != str(os.getpid())
+        first = ex.submit(_slow_pid, 0, 0.3)        # the worker's
+        ex.submit_idle(_mark_idle, marks)           # the worker is busy: kept ...
+        queued = [ex.submit(_slow_pid, i) for i in range(1, 4)]
+        assert first.result()[0] == int(worker[0])  # (this process ran the queued ones meanwhile)
+        assert [t.result()[1] for t in queued] == [1, 2, 3]
+        assert _wait_for_lines(marks, 2) == worker * 2   # ... for the worker, once its task ended
+
+
 @pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
 def test_caller_runs_cancels_a_queued_task():
     from concurrent.futures import CancelledError

@@ -620,6 +620,16 @@ def paper_reproduction(params) -> PaperReproduction:
     return PaperReproduction(*[fn(params, **options) for fn, options in _PAPER_PARTS])
 
 
+def _import_task_modules() -> None:
+    """Import what the pool tasks of :func:`evaluate_study` import (a worker, while this process sets up)."""
+    import scipy.linalg  # noqa: F401
+    import scipy.optimize  # noqa: F401
+
+    from ..analysis import bands, frequency_response, random_response  # noqa: F401
+    from ..design import optimization  # noqa: F401
+    from ..paper import equation_audit  # noqa: F401
+
+
 def _audit(params):
     from ..paper.equation_audit import audit
 
@@ -876,6 +886,8 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     StudyResult
     """
     instance_of("study", study, Study, "a Study (load_study)")
+    if hasattr(executor, "submit_idle"):            # a worker imports while this process sets up
+        executor.submit_idle(_import_task_modules)
     from ..analysis.random_response import ride_metric, speed_sweep
     from ..comfort.naming import comfort_indices
     from ..vehicle.model import HalfVehicle
