@@ -171,10 +171,13 @@ def _workloads(rows, quick):
 def _suite(rows, quick):
     t0 = time.perf_counter()
     env = dict(_env(), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")   # as make test
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-n", "auto", "-p", "no:cacheprovider"], cwd=ROOT,
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-n", "auto", "-rfE", "-p", "no:cacheprovider"], cwd=ROOT,
                           env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     tail = [ln for ln in proc.stdout.splitlines() if " passed" in ln or " failed" in ln]
+    for ln in proc.stdout.splitlines():             # which tests failed, if any
+        if ln.startswith(("FAILED ", "ERROR ")):
+            print(f"  {ln}", flush=True)
     rows.append(("test suite (python -m pytest -n auto)", "< 300 s on 2 cores",
                  f"{wall:.0f} s wall ({tail[-1].strip('= ') if tail else 'exit ' + str(proc.returncode)})",
                  ("PASS" if wall < 300 else "NOT MET") if proc.returncode == 0 else "NOT MET (failures)"))

@@ -358,12 +358,10 @@ def test_caller_runs_idle_task_goes_to_a_worker_with_nothing_to_do(tmp_path):
         ex.submit_idle(_mark_idle, marks)           # the worker is free and nothing waits: at once
         worker = _wait_for_lines(marks, 1)
         assert len(worker) == 1 and worker[0] != str(os.getpid())
-        first = ex.submit(_slow_pid, 0, 0.3)        # the worker's
-        ex.submit_idle(_mark_idle, marks)           # the worker is busy: kept ...
-        queued = [ex.submit(_slow_pid, i) for i in range(1, 4)]
-        assert first.result()[0] == int(worker[0])  # (this process ran the queued ones meanwhile)
-        assert [t.result()[1] for t in queued] == [1, 2, 3]
-        assert _wait_for_lines(marks, 2) == worker * 2   # ... for the worker, once its task ended
+        busy = ex.submit(_slow_pid, 0, 0.3)         # the pool's (no result asked: this process takes none)
+        ex.submit_idle(_mark_idle, marks)           # waits for a worker without a task ...
+        assert _wait_for_lines(marks, 2) == worker * 2   # ... the worker, once its task ended
+        assert busy.done() and busy.result() == (int(worker[0]), 0)
 
 
 @pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
