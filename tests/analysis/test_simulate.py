@@ -135,7 +135,7 @@ def test_cli_simulate_track(tmp_path, capsys):
     import json
 
     d = json.loads(capsys.readouterr().out)
-    assert rc == 0 and d["input"] == "track" and d["speed_kmh"] == 80 and out.exists()
+    assert rc == 0 and d["case"] == "track" and d["speed_kmh"] == 80 and out.exists()
     rc = main(["simulate", "--case", "track", "--track", "nope", "--csv", str(tmp_path / "x.csv")])
     err = capsys.readouterr().err
     assert rc == 2 and "nope" in err and not (tmp_path / "x.csv").exists()

@@ -16,8 +16,8 @@ from railride.cli import build_parser, main
 # (command argv prefix, the option's name, a replaced name or a prefix, value, dest)
 OPTIONS = [
     (["bode", "--output", "theta_c_ddot"], "--wheel", "--input", "z_w3", "input"),
-    (["simulate", "--csv", "a.csv"], "--out", "--plot", "fig.png", "plot"),
-    (["simulate", "--csv", "a.csv"], "--case", "--input", "track", "input"),
+    (["simulate", "--csv", "a.csv"], "--out", "--plot", "fig.png", "out"),
+    (["simulate", "--csv", "a.csv"], "--case", "--input", "track", "case"),
     (["reproduce"], "--out", "--figures", "figs", "figures"),
     (["model"], "--out", "--save", "v.toml", "save"),
     (["weighting", "Wk"], "--frequency", "--freq", "1", "frequency_hz"),     # also a prefix

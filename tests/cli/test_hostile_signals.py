@@ -40,6 +40,13 @@ def test_sigint_during_the_commit_is_held_until_every_output_is_renamed(tmp_path
             calls.append(dst)
             if len(calls) == 1:
                 os.kill(os.getpid(), signal.SIGINT)  # arrives between the two renames
+                # blocked here, it waits pending, or another thread (the test runner's) takes it and
+                # this thread's handler records it: wait for either, so that it is not handled
+                # only after the command returned
+                deadline = time.monotonic() + 10
+                while not (atomic._DEFERRED or signal.SIGINT in signal.sigpending()) \
+                        and time.monotonic() < deadline:
+                    time.sleep(0.001)
         real_replace(src, dst)
 
     monkeypatch.setattr(atomic.os, "replace", replace_then_interrupt)
@@ -72,6 +79,13 @@ def test_sigint_taken_by_another_thread_is_held_too(tmp_path, capsys, monkeypatc
             calls.append(dst)
             if len(calls) == 1:
                 signal.pthread_kill(helper.ident, signal.SIGINT)    # the helper takes it, not main
+                # until the helper has taken it (on a loaded machine it may run later than this
+                # commit, and the interrupt would reach the test runner, not railride): the handler
+                # runs in the main thread and, during the commit, only records it
+                deadline = time.monotonic() + 10
+                while not atomic._DEFERRED and time.monotonic() < deadline:
+                    time.sleep(0.001)
+                assert atomic._DEFERRED == [signal.SIGINT]
         real_replace(src, dst)
 
     monkeypatch.setattr(atomic.os, "replace", replace_then_interrupt)

@@ -13,7 +13,7 @@ def register(sub):
                        description="Simulate the half-vehicle from rest (exact discretization, first-order hold, "
                                    "wheel-velocity input form) and write t [s] and one column per acceleration "
                                    "output to a CSV.")
-    p.add_argument("--case", dest="input", choices=["sine", "track"], default="sine",
+    p.add_argument("--case", dest="case", choices=["sine", "track"], default="sine",
                    help="excitation: 'sine' on one wheel (default), or 'track': a random profile of --track at "
                         "--speed under all four wheels, faded in over 2 s")
     p.add_argument("--track", default="erri-low", help="track spectrum for --case track (default erri-low)")
@@ -29,7 +29,7 @@ def register(sub):
     p.add_argument("--fs", dest="fs_hz", type=parse_float, default=1000.0, metavar="HZ",
                    help="sampling rate [Hz] (default 1000; at least 20 times the sine frequency)")
     p.add_argument("--csv", required=True, metavar="OUT.csv", help="output CSV (data, not a figure)")
-    p.add_argument("--out", dest="plot", metavar="FIG.png",
+    p.add_argument("--out", dest="out", metavar="FIG.png",
                    help="also plot the accelerations (png, pdf or svg)")
     p.add_argument("--weighting", metavar="W", type=parse_weighting, default=_NOT_REQUESTED,
                    help="also evaluate every translational car-body and floor acceleration as a record: weighted RMS, VDV, MTVV, "
@@ -64,7 +64,7 @@ def _check_comfort_options(args):
         why = "" if own >= sperling else " (for Sperling's W_z of the record)"
         raise ParameterError(f"--fs {args.fs_hz:g}: --weighting {args.weighting or 'none'} needs at least "
                              f"{max(own, sperling):g} Hz{why}")
-    start = args.start_s if args.start_s is not None else (TRACK_RAMP_S if args.input == "track" else 0.0)
+    start = args.start_s if args.start_s is not None else (TRACK_RAMP_S if args.case == "track" else 0.0)
     if not 0.0 <= start <= args.duration_s - 1.0:
         raise ParameterError(f"--start {start:g}: expected 0 <= S <= --duration - 1 = {args.duration_s - 1.0:g} s "
                              f"(the metrics need at least 1 s of record)")
@@ -78,15 +78,15 @@ def run(args):
 
     check_output_path(args.csv, "--csv")
     targets = [(args.csv, "--csv")]
-    if args.plot:
-        check_figure_path(args.plot, "--out")
-        targets.append((args.plot, "--out"))
+    if args.out:
+        check_figure_path(args.out, "--out")
+        targets.append((args.out, "--out"))
     start_s = _check_comfort_options(args)
     # every output is staged beside its target before the work and committed together at the end
     with atomic_outputs(targets) as tmps:
         model = model_from_args(args)
         t = time_vector(args.duration_s, args.fs_hz)
-        if args.input == "sine":
+        if args.case == "sine":
             check_sampling(args.fs_hz, args.frequency_hz)
             z, v = sine_input(t, args.amplitude, args.frequency_hz)
             res = simulate(model, t, {args.wheel: z}, {args.wheel: v}, outputs=ACCELERATION_OUTPUTS)
@@ -103,12 +103,12 @@ def run(args):
         axis = {o: axis_weighting(args.weighting, o) for o in res.comfort_outputs} if start_s is not None else {}
         comfort = {o: res.evaluate(o, w, start_s) for o, (w, _) in axis.items()}
         notes = [n for _, n in axis.values() if n]
-        if args.input == "sine":        # the exact steady state: A |H(f)| from the frequency response
+        if args.case == "sine":        # the exact steady state: A |H(f)| from the frequency response
             fr = model.frequency_response([args.frequency_hz], inputs=[args.wheel], outputs=list(res.outputs))
             steady = {o: args.amplitude * abs(complex(fr(o, args.wheel)[0])) for o in res.outputs}
-        max_from = start_s if start_s is not None else (TRACK_RAMP_S if args.input == "track" else 0.0)
+        max_from = start_s if start_s is not None else (TRACK_RAMP_S if args.case == "track" else 0.0)
         res.to_csv(tmps[0])
-        if args.plot:
+        if args.out:
             from ..plotting.response_plots import save_figure
 
             axes = res.plot(names=[o for o in ACCELERATION_OUTPUTS[:9]])
@@ -116,13 +116,13 @@ def run(args):
             fig.suptitle(title)
             fig.tight_layout()
             save_figure(fig, tmps[1])
-    summary = {"csv": args.csv, "plot": args.plot, "samples": int(t.size), "duration_s": args.duration_s,
-               "fs_hz": args.fs_hz, "input": args.input, "formulation": model.formulation,
+    summary = {"csv": args.csv, "out": args.out, "samples": int(t.size), "duration_s": args.duration_s,
+               "fs_hz": args.fs_hz, "case": args.case, "formulation": model.formulation,
                **({"frequency_hz": args.frequency_hz, "amplitude": args.amplitude, "wheel": args.wheel}
-                  if args.input == "sine" else
+                  if args.case == "sine" else
                   {"track": args.track, "speed_kmh": args.speed_kmh, "seed": args.seed}),
                "max_abs_from_s": max_from, "max_abs": {o: res.max_abs(o, max_from) for o in res.outputs}}
-    if args.input == "sine":
+    if args.case == "sine":
         summary["steady_state_amplitude"] = steady
     if start_s is not None:
         summary["comfort"] = {"weighting": args.weighting or "none", "start_s": start_s,
@@ -130,8 +130,8 @@ def run(args):
     if args.json:
         emit_json(summary)
     else:
-        print(f"wrote {args.csv} ({t.size} samples, {len(res.outputs)} outputs)" + (f" and {args.plot}" if args.plot else ""))
-        if args.input == "sine":
+        print(f"wrote {args.csv} ({t.size} samples, {len(res.outputs)} outputs)" + (f" and {args.out}" if args.out else ""))
+        if args.case == "sine":
             print(f"steady-state amplitude A |H(f)| at {args.frequency_hz:g} Hz (from the frequency response; "
                   f"the CSV starts from rest, with its start-up transient):")
             for o in res.outputs:
