@@ -332,11 +332,7 @@ def executor(workers: int | None = None, scheduler: str | None = None, timeout_s
 
     with ProcessPoolExecutor(max_workers=workers - 1, initializer=_worker_start, mp_context=_start_context()) as pool, \
             _one_blas_thread_here():
-        runs = CallerRuns(pool, workers)
-        try:
-            yield runs
-        finally:
-            runs._drop_idle()           # the block's work is done: no import for nothing before the shutdown
+        yield CallerRuns(pool, workers)
 
 
 class CallerRuns:
@@ -398,23 +394,22 @@ class CallerRuns:
         return task
 
     def submit_idle(self, fn, /, *args, **kwargs) -> None:
-        """A task for a pool worker that has no task and finds none waiting, e.g. an import.
+        """A task for each pool worker, run when it has no task and finds none waiting, e.g. an import.
 
         For work that later tasks would otherwise do first (importing what
         the tasks import, or the plotting library before the figures are
-        drawn), in what would be idle time: at once if a worker is free and
-        the queue empty, else when a worker finishes a task and finds the
-        queue empty. Never run here; dropped if neither happens before the
-        block of :func:`executor` ends; no result (an error in it is ignored:
-        the later tasks do the same work themselves).
+        drawn), in what would be idle time. One copy per pool process (a
+        copy goes to whichever worker is free, so with more than one a
+        worker may take two and another none: the work must be harmless to
+        repeat, as an import is); each at once if a worker is free and the
+        queue empty, else when a worker finishes a task and finds the queue
+        empty. Never run here; a copy not started before the block of
+        :func:`executor` ends is dropped; no result (an error in it is
+        ignored: the later tasks do the same work themselves).
         """
         with self._lock:
-            self._idle.append((fn, args, kwargs))
+            self._idle.extend([(fn, args, kwargs)] * (self.workers - 1))
             self._feed_idle()
-
-    def _drop_idle(self) -> None:
-        with self._lock:
-            self._idle.clear()
 
     def _feed(self) -> None:
         """Give the pool the next tasks while it has a worker without one (under the lock)."""
@@ -430,12 +425,12 @@ class CallerRuns:
             future.add_done_callback(self._pool_done)
 
     def _feed_idle(self) -> None:
-        """Give a free pool worker the oldest idle-time task if no task waits (under the lock)."""
-        if self._idle and not self._queue and self._in_pool < self.workers - 1:
+        """Give the free pool workers the oldest idle-time tasks if no task waits (under the lock)."""
+        while self._idle and not self._queue and self._in_pool < self.workers - 1:
             fn, args, kwargs = self._idle.pop(0)
             try:
                 future = self._pool.submit(fn, *args, **kwargs)
-            except RuntimeError:        # the pool is shutting down
+            except RuntimeError:        # the pool is shutting down (the block ended): dropped
                 return
             self._in_pool += 1
             future.add_done_callback(self._pool_done)

@@ -341,9 +341,10 @@ def tf_realization(num, den, what: str = "filter", error: type = ModelError):
         num / den[0]`` padded to its length, ``A``'s first row is
         ``-a[1:]``, with ones below the diagonal, ``B = e_1``, ``C = b[1:] -
         b[0] a[1:]``, ``D = b[0]``. Unlike ``tf2ss``, a tiny but nonzero
-        leading numerator coefficient is kept. scipy.signal is not imported
-        (it takes longer to import than a sweep's set-up). A constant gives
-        zero states.
+        leading numerator coefficient is kept, and a zero numerator gives
+        the zero system with ``len(den) - 1`` states (``tf2ss`` returns
+        empty arrays). scipy.signal is not imported (it takes longer to
+        import than a sweep's set-up). A constant gives zero states.
 
     Raises
     ------

@@ -315,3 +315,15 @@ def test_tf_realization_is_scipy_tf2ss_bit_for_bit():
         for g, r in zip(got, ref):
             assert g.shape == r.shape and g.dtype == np.float64
             assert np.array_equal(g, r), (b, a)
+
+
+def test_tf_realization_where_it_differs_from_tf2ss():
+    # a tiny leading numerator coefficient is kept (tf2ss drops |b0 / a0| <= 1e-14 with a warning)
+    A, B, C, D = _lti.tf_realization([1e-15, 1.0, 2.0], [1.0, 3.0, 2.0])
+    assert D[0, 0] == 1e-15 and A.shape == (2, 2)
+    np.testing.assert_array_equal(C, [[1.0 - 3e-15, 2.0 - 2e-15]])
+    # a zero numerator: the zero system with the denominator's states (tf2ss: four empty arrays)
+    A, B, C, D = _lti.tf_realization([0.0, 0.0], [2.0, 4.0, 6.0])
+    assert A.shape == (2, 2) and B.shape == (2, 1) and C.shape == (1, 2) and D.shape == (1, 1)
+    assert not C.any() and D[0, 0] == 0.0
+    np.testing.assert_array_equal(A, [[-2.0, -3.0], [1.0, 0.0]])

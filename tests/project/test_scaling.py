@@ -364,6 +364,35 @@ def test_caller_runs_idle_task_goes_to_a_worker_with_nothing_to_do(tmp_path):
         assert busy.done() and busy.result() == (int(worker[0]), 0)
 
 
+def _append(path, label, delay=0.0):
+    import time
+
+    time.sleep(delay)
+    with open(path, "a") as f:
+        f.write(f"{label}\n")
+    return label
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_caller_runs_idle_task_never_goes_before_a_waiting_task(tmp_path):
+    log = tmp_path / "order.txt"
+    with _executors.executor(workers=2) as ex:
+        first = ex.submit(_append, log, "first", 0.3)   # the worker's
+        second = ex.submit(_append, log, "second")      # waits in the queue (no result asked: not taken here)
+        ex.submit_idle(_append, log, "idle")
+        assert _wait_for_lines(log, 3) == ["first", "second", "idle"]
+        assert first.result() == "first" and second.result() == "second"
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_caller_runs_drops_an_idle_task_not_started_when_the_block_ends(tmp_path):
+    log = tmp_path / "order.txt"
+    with _executors.executor(workers=2) as ex:
+        ex.submit(_append, log, "busy", 1.0)            # the worker's until after the block's end
+        ex.submit_idle(_append, log, "idle")
+    assert log.read_text().split() == ["busy"]          # the pool finished its task; the idle one never ran
+
+
 @pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
 def test_caller_runs_cancels_a_queued_task():
     from concurrent.futures import CancelledError

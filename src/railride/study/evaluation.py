@@ -620,14 +620,21 @@ def paper_reproduction(params) -> PaperReproduction:
     return PaperReproduction(*[fn(params, **options) for fn, options in _PAPER_PARTS])
 
 
-def _import_task_modules() -> None:
-    """Import what the pool tasks of :func:`evaluate_study` import (a worker, while this process sets up)."""
+def _import_task_modules(optimization: bool, paper: bool) -> None:
+    """Import what the pool tasks of :func:`evaluate_study` import (a worker, while this process sets up).
+
+    ``optimization``, ``paper``: whether the study's optimization and the paper's audit are among them.
+    """
     import scipy.linalg  # noqa: F401
-    import scipy.optimize  # noqa: F401
 
     from ..analysis import bands, frequency_response, random_response  # noqa: F401
-    from ..design import optimization  # noqa: F401
-    from ..paper import equation_audit  # noqa: F401
+
+    if optimization:
+        import scipy.optimize  # noqa: F401
+
+        from ..design import optimization  # noqa: F401
+    if paper:
+        from ..paper import equation_audit  # noqa: F401
 
 
 def _audit(params):
@@ -886,13 +893,15 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     StudyResult
     """
     instance_of("study", study, Study, "a Study (load_study)")
-    if hasattr(executor, "submit_idle"):            # a worker imports while this process sets up
-        executor.submit_idle(_import_task_modules)
     from ..analysis.random_response import ride_metric, speed_sweep
     from ..comfort.naming import comfort_indices
     from ..vehicle.model import HalfVehicle
 
     parts = _parts(parts)
+    if hasattr(executor, "submit_idle"):            # the workers import while this process sets up
+        executor.submit_idle(_import_task_modules,
+                             optimization=study.optimization is not None and "optimization" in parts,
+                             paper=study.includes_reproduction and "paper" in parts)
     params = study.design_parameters()
     models = {name: HalfVehicle(p, study.formulation) for name, p in params.items()}
     modes = {name: m.modes() for name, m in models.items()}
