@@ -411,29 +411,31 @@ class CallerRuns:
             self._idle.extend([(fn, args, kwargs)] * (self.workers - 1))
             self._feed_idle()
 
+    def _to_pool(self, fn, args, kwargs):
+        """``fn(*args, **kwargs)`` submitted to the pool and counted (under the lock); None if it shuts down."""
+        try:
+            future = self._pool.submit(fn, *args, **kwargs)
+        except RuntimeError:            # the pool is shutting down (the block ended, or an error ended the run)
+            return None
+        self._in_pool += 1
+        future.add_done_callback(self._pool_done)
+        return future
+
     def _feed(self) -> None:
         """Give the pool the next tasks while it has a worker without one (under the lock)."""
         while self._in_pool < self.workers - 1 and self._queue:
             task = self._queue.popleft()
-            fn, args, kwargs = task._call
-            try:
-                future = self._pool.submit(fn, *args, **kwargs)
-            except RuntimeError:        # the pool is shutting down (an error ended the run)
+            future = self._to_pool(*task._call)
+            if future is None:
                 self._queue.appendleft(task)
                 return
-            task._future, self._in_pool = future, self._in_pool + 1
-            future.add_done_callback(self._pool_done)
+            task._future = future
 
     def _feed_idle(self) -> None:
         """Give the free pool workers the oldest idle-time tasks if no task waits (under the lock)."""
         while self._idle and not self._queue and self._in_pool < self.workers - 1:
-            fn, args, kwargs = self._idle.pop(0)
-            try:
-                future = self._pool.submit(fn, *args, **kwargs)
-            except RuntimeError:        # the pool is shutting down (the block ended): dropped
+            if self._to_pool(*self._idle.pop(0)) is None:    # shutting down: dropped
                 return
-            self._in_pool += 1
-            future.add_done_callback(self._pool_done)
 
     def _pool_done(self, _future) -> None:
         with self._lock:

@@ -898,10 +898,10 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     from ..vehicle.model import HalfVehicle
 
     parts = _parts(parts)
+    with_paper = study.includes_reproduction and "paper" in parts
+    with_optimization = study.optimization is not None and "optimization" in parts
     if hasattr(executor, "submit_idle"):            # the workers import while this process sets up
-        executor.submit_idle(_import_task_modules,
-                             optimization=study.optimization is not None and "optimization" in parts,
-                             paper=study.includes_reproduction and "paper" in parts)
+        executor.submit_idle(_import_task_modules, optimization=with_optimization, paper=with_paper)
     params = study.design_parameters()
     models = {name: HalfVehicle(p, study.formulation) for name, p in params.items()}
     modes = {name: m.modes() for name, m in models.items()}
@@ -917,10 +917,9 @@ def evaluate_study(study: Study, executor=None, progress=None, parts=None) -> St
     # the comfort values the curves do not hold. Serially each part is computed where its result
     # is asked for, in the order as before: the numbers and the progress calls are the same.
     paper_tasks = [(_submit if fn is _audit else _submit_here)(executor, fn, study.vehicle, **options)
-                   for fn, options in _PAPER_PARTS] \
-        if study.includes_reproduction and "paper" in parts else None
+                   for fn, options in _PAPER_PARTS] if with_paper else None
     opt_task = _submit(executor, _optimization_part, study, params[study.designs[0].name]) \
-        if study.optimization is not None and "optimization" in parts else None
+        if with_optimization else None
     sweep_tasks = {(name, output, weighting): _submit(executor, speed_sweep, m, output, study.case.tracks[0], speeds,
                                                       weighting=weighting, label=name)
                    for name, m in (models.items() if "speed" in parts else ()) for output, weighting in [*floor, *pitch]}
