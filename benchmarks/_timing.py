@@ -20,7 +20,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
-_ENTRY = ("import resource, sys; from railride.cli import main; sys.argv[0] = 'railride'; rc = main(sys.argv[1:]); "
+#: A ``railride`` process as the console script runs it (``main()``: argv from sys.argv, the script's exit path)
+_ENTRY = ("import resource, sys; from railride.cli import main; sys.argv[0] = 'railride'; rc = main(); "
           "s, c = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN); "
           "sys.stderr.write(f'\\nCPU {s.ru_utime + s.ru_stime} {c.ru_utime + c.ru_stime}\\n'); sys.exit(rc)")
 

@@ -149,7 +149,7 @@ def _keep(key, obj):
     return obj
 
 
-def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) -> list:
+def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None, warm=None) -> list:
     """``[obj.method(c) for c in chunks]``, the chunks run on ``executor``.
 
     One task per chunk, submitted in order: the workers take the next
@@ -176,6 +176,12 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
         Called with ``sizes[i]`` (default 1) as chunk ``i`` is collected, in order.
     sizes : sequence of int, optional
         What each chunk counts for ``progress``.
+    warm : object, optional
+        With a :class:`CallerRuns`: an argument of ``method`` (e.g. one
+        design of the first chunk) run here before ``obj`` is pickled, its
+        result dropped, so that the workers receive what ``obj`` caches and
+        the modules it imports without waiting for a whole chunk here.
+        Default: the first chunk itself is run here first (its result kept).
 
     Returns
     -------
@@ -187,13 +193,16 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None) ->
     token = f"{os.getpid()}-{next(_TOKENS)}-{id(obj)}"
     out = []
     if isinstance(executor, CallerRuns) and chunks:
-        # the first chunk here, before obj is pickled: the workers receive what it caches on its first
-        # chunk (and a pool forked now has the modules it imported); the chunks run here use obj itself
+        # the first chunk (or ``warm``) here, before obj is pickled: the workers receive what it caches
+        # (and a pool forked now has the modules it imported); the chunks run here use obj itself
         import threading
 
-        out.append(getattr(obj, method)(chunks[0]))
-        if progress is not None:
-            progress(1 if sizes is None else sizes[0])
+        if warm is None:
+            out.append(getattr(obj, method)(chunks[0]))
+            if progress is not None:
+                progress(1 if sizes is None else sizes[0])
+        else:
+            getattr(obj, method)(warm)
         _keep((token, threading.get_ident()), obj)
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
     futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks[len(out):]]

@@ -311,6 +311,31 @@ def test_map_chunks_in_a_pool_one_copy_per_worker():
     assert len(copies) == 2                     # and the worker the others it took, on its one copy
 
 
+class _Warmed:
+    """Caches on its first call (as the evaluator's block parts): did the copy that ran a chunk have it?"""
+
+    def __init__(self):
+        self.cache, self.calls = None, []
+
+    def where(self, chunk):
+        had = self.cache is not None
+        self.cache = "computed"
+        self.calls.append(list(chunk))
+        return os.getpid(), had, [2 * x for x in chunk]
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_map_chunks_warm_runs_here_first_and_is_dropped():
+    chunks = [[i, i + 1] for i in range(0, 24, 2)]
+    obj = _Warmed()
+    with _executors.executor(workers=2) as ex:
+        out = _executors.map_chunks(ex, obj, "where", chunks, warm=[99])
+    assert [r[2] for r in out] == [[2 * x for x in c] for c in chunks]     # warm's result is not among them
+    assert obj.calls[0] == [99]                                 # run here, before anything else
+    assert all(had for _, had, _ in out)                        # every copy was pickled after it: warm
+    assert len({pid for pid, _, _ in out}) == 2                 # and the pool took chunks (the first may go there)
+
+
 def _slow_pid(x, delay=0.02):
     import time
 
@@ -487,6 +512,63 @@ def test_emit_json_with_a_value_encoded_beforehand_writes_the_same_bytes(capsys)
     assert capsys.readouterr().out == plain
     emit_json({**obj, "study": {"other": 1}}, {"study": (study, json_text(study))})   # not that value: not used
     assert json.loads(capsys.readouterr().out)["study"] == {"other": 1}
+
+
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_json_aside_encodes_in_the_pool_and_writes_the_same_bytes(capsys):
+    from railride.cli._common import emit_json, json_aside
+
+    grid = np.random.default_rng(5).uniform(0.0, 2.0, size=(30, 40))
+    grid[3, 4] = np.inf                                          # non-finite: null, as emit_json writes it
+    obj = {"rms": grid.tolist(), "index": (2 * grid).tolist(), "out": None, "provenance": {"v": 1}}
+    emit_json(obj)
+    plain = capsys.readouterr().out
+    assert json_aside(None, obj, ["index"]) == {}                # serial: nothing aside
+    with _executors.executor(workers=2) as ex:
+        aside = json_aside(ex, obj, ["index", "missing"])
+        assert list(aside) == ["index"] and aside["index"][0] is obj["index"]
+        emit_json(obj, aside)
+    assert capsys.readouterr().out == plain
+
+
+_FAULTS = ("import resource, sys, numpy as np\n"
+           "from railride.cli import _keep_freed_memory\n"
+           "applied = _keep_freed_memory() if sys.argv[1] == '1' else None\n"
+           "x = np.ones(1)\n"
+           "before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt\n"
+           "for _ in range(50):                     # as a chunk: several arrays of a few MB, then all freed\n"
+           "    x = [np.ones(4_000_000 // 8) for _ in range(5)]\n"
+           "    del x\n"
+           "print(applied, resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)\n")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's allocator")
+def test_keep_freed_memory_stops_the_page_faults_of_repeated_arrays():
+    # counts, not times: by default the freed top of the heap beyond twice the (dynamic) mmap
+    # threshold goes back to the system, so every round faults its ~5,000 pages in again; kept: once
+    def faults(flag):
+        proc = subprocess.run([sys.executable, "-c", _FAULTS, flag], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+        applied, count = proc.stdout.split()
+        return applied, int(count)
+
+    default, kept = faults("0"), faults("1")
+    try:
+        glibc = os.confstr("CS_GNU_LIBC_VERSION").startswith("glibc")
+    except (ValueError, OSError):
+        glibc = False
+    if not glibc:
+        assert kept[0] == "False"
+        return
+    assert kept[0] == "True"
+    assert default[1] > 50_000 and kept[1] < default[1] / 20, (default, kept)
+
+
+def test_keep_freed_memory_leaves_another_c_library_alone(monkeypatch):
+    from railride import cli
+
+    monkeypatch.setattr(cli.os, "confstr", lambda name: "musl 1.2")
+    assert cli._keep_freed_memory() is False
 
 
 # ------------------------------------------------------------- repeated work in a study

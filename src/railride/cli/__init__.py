@@ -40,17 +40,62 @@ def build_parser() -> argparse.ArgumentParser:
     argparse.ArgumentParser
         ``railride`` with one subparser per ``cmd_<name>`` module.
     """
+    return _build_parser()
+
+
+def _build_parser(only: str | None = None, *, every: bool = True) -> argparse.ArgumentParser:
+    """The parser; unless ``every``, only the subcommand ``only`` gets its options (the others their name and help).
+
+    What a run needs: ``railride sweep ...`` parses with the options of
+    ``sweep`` alone, and ``railride --help``, a misspelt command or none
+    list every command as the full parser does, without building the
+    options of any (~10 ms of every start).
+    """
     parser = _Parser(prog="railride", description="Railway ride comfort toolbox (9-DOF half-vehicle).")
     from .._version import __version__
 
     parser.add_argument("--version", action="version", version=f"railride {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
+    target = sub if every else _OneCommand(sub, only)
     # the cmd_*.py files themselves (pkgutil.iter_modules would import inspect: ~15 ms of --help)
     names = sorted(f[:-3] for f in os.listdir(os.path.dirname(__file__)) if f.startswith("cmd_") and f.endswith(".py"))
     for name in names:
-        importlib.import_module(f"{__name__}.{name}").register(sub)
+        importlib.import_module(f"{__name__}.{name}").register(target)
     return parser
+
+
+def _command_word(argv) -> str | None:
+    """The subcommand a command line names: its first word that is no option (railride's own take no value)."""
+    words = sys.argv[1:] if argv is None else argv
+    return next((w for w in words if not str(w).startswith("-")), None)
+
+
+class _OneCommand:
+    """The subparsers of :func:`_build_parser` as a ``register`` function sees them: one command built whole.
+
+    ``add_parser(name, ...)`` adds the subcommand (its name and help are
+    listed by ``--help`` and an unknown command's message); only for
+    ``only`` does it return the subparser itself, for the others an object
+    that takes every call and builds nothing.
+    """
+
+    def __init__(self, sub, only):
+        self._sub, self._only = sub, only
+
+    def add_parser(self, name, **kwargs):
+        p = self._sub.add_parser(name, **kwargs)
+        return p if name == self._only else _Unbuilt()
+
+
+class _Unbuilt:
+    """The options of a subcommand that is not run: every call (add_argument, groups, set_defaults) ignored."""
+
+    def __getattr__(self, name):
+        return self._ignore
+
+    def _ignore(self, *args, **kwargs):
+        return self
 
 
 def _flag_names(parser, command) -> dict[str, str]:
@@ -147,11 +192,59 @@ def main(argv=None) -> int:
         return _main(argv)
     finally:
         if argv is None:                # the console script: nothing is left to interrupt, and a signal
-            import signal               # during interpreter shutdown must not print a traceback
+            import gc                   # during interpreter shutdown must not print a traceback
+            import signal
 
             for name in ("SIGINT", "SIGTERM", "SIGHUP"):
                 if hasattr(signal, name):
                     signal.signal(getattr(signal, name), signal.SIG_IGN)
+            # the process ends now: the full collections of interpreter shutdown (each ~20 ms over the
+            # ~40,000 objects of numpy and scipy, 50-80 ms in all) would only free what the exit frees
+            gc.freeze()
+
+
+#: glibc's mallopt parameters (malloc.h) and the values the console script sets
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+_MMAP_THRESHOLD_BYTES = 32 * 1024 * 1024
+_TRIM_THRESHOLD_BYTES = 1024 * 1024 * 1024
+
+
+def _keep_freed_memory() -> bool:
+    """Let glibc's allocator keep the memory this process frees, for its next arrays.
+
+    A batched evaluation allocates its arrays afresh for every chunk (a few
+    MB each). By default glibc serves such blocks with ``mmap`` and
+    returns them to the system when they are freed, so every chunk faults
+    its memory in again: ~70,000 page faults and ~0.2 s of system time in
+    a serial 201 x 201 track sweep, ~110,000 with ``--workers 2``. With
+    the mmap threshold at 32 MiB and the trim threshold at 1 GiB (the
+    ``mallopt`` parameters ``M_MMAP_THRESHOLD`` and ``M_TRIM_THRESHOLD``,
+    also settable as ``MALLOC_MMAP_THRESHOLD_`` / ``MALLOC_TRIM_THRESHOLD_``)
+    the heap keeps them: a fourth of the faults, 5-10 % of a sweep's time
+    (``docs/scaling.md``). The process holds its peak heap until it ends,
+    which for a command is a moment later; blocks of 32 MiB and more are
+    still returned. The forked workers of ``--workers`` inherit it. The
+    console script calls it for its own process; the library never does.
+    The numbers do not change (the allocator decides where arrays live,
+    not what is computed).
+
+    Returns
+    -------
+    bool
+        Whether the thresholds were set: False where the C library is not
+        glibc (musl, macOS, Windows), where nothing is changed.
+    """
+    try:
+        if not os.confstr("CS_GNU_LIBC_VERSION").startswith("glibc"):
+            return False
+        import ctypes                   # loaded by numpy already
+
+        mallopt = ctypes.CDLL(None).mallopt
+    except (AttributeError, OSError, TypeError, ValueError):
+        return False
+    mmap_set = mallopt(_M_MMAP_THRESHOLD, _MMAP_THRESHOLD_BYTES)      # 1 on success
+    trim_set = mallopt(_M_TRIM_THRESHOLD, _TRIM_THRESHOLD_BYTES)
+    return bool(mmap_set and trim_set)
 
 
 def _stopped(command, what: str) -> str:
@@ -174,7 +267,7 @@ def _main(argv) -> int:
         try:
             import warnings
 
-            parser = build_parser()
+            parser = _build_parser(_command_word(argv), every=False)
             args = parser.parse_args(argv)  # --help and bad options exit here, before the numerical stack loads
             command = args.command
             if "matplotlib" in sys.modules:
@@ -183,6 +276,9 @@ def _main(argv) -> int:
                 os.environ["MPLBACKEND"] = "Agg"
             flags = _flag_names(parser, command)
             import numpy as np
+
+            if argv is None:            # the console script's own process
+                _keep_freed_memory()
 
             with warnings.catch_warnings(), np.errstate(all="ignore"):
                 _filter_numerical_warnings()

@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-import tomllib
 from dataclasses import dataclass
 from numbers import Real
 from pathlib import Path
@@ -438,6 +437,8 @@ class VehicleParameters:
         -------
         VehicleParameters
         """
+        import tomllib                  # here: ~6 ms that a run of the default vehicle does not need
+
         from .._textio import read_text
 
         if path is None or not isinstance(path, (str, os.PathLike)):

@@ -196,10 +196,12 @@ class ResponseEvaluator:
                     progress(len(c))
         else:
             # the serial path's chunks (hence the same numbers), one task each, the evaluator
-            # unpickled once per worker (:func:`railride._executors.map_chunks`)
+            # unpickled once per worker (:func:`railride._executors.map_chunks`), warmed first on one
+            # design (its caches and imports, ~0.03 s) rather than a whole chunk (~0.06 s with them)
             from ..._executors import map_chunks
 
-            parts = map_chunks(executor, self, "_rms_chunk", chunks, progress, [len(c) for c in chunks])
+            parts = map_chunks(executor, self, "_rms_chunk", chunks, progress, [len(c) for c in chunks],
+                               warm=chunks[0][:1] if len(chunks) > 1 else None)
         return np.concatenate(parts, axis=1) if parts else np.zeros((self.n_signals, 0))
 
 

@@ -188,7 +188,7 @@ def residue_terms(poles, residues, delays, conjugate=False):
     var, bound = np.empty(lam.shape[0]), np.empty(lam.shape[0])
     # designs with many real poles (overdamped modes) have more poles with Im >= 0: group the
     # designs by that count so that none pays for another's
-    for k in np.unique(n_half):
+    for k in sorted(set(n_half.tolist())):          # (np.unique would import numpy.ma: ~10 ms)
         idx = np.flatnonzero(n_half == k)
         sub = order[idx, :k]
         lam_i, r_i = lam[idx], r[idx]

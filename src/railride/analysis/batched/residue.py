@@ -292,7 +292,7 @@ class ResidueEvaluator(ResponseEvaluator):
                   and np.abs(Un @ Cut[i]).max() <= 1e3 * _RIGID_TOL * max(np.abs(Cut[i]).max(), 1e-300))
             if not ok:
                 rigid[i] = 0                                  # keep it whole (the fallback handles it)
-        for r in np.unique(rigid):
+        for r in sorted(set(rigid.tolist())):           # (np.unique would import numpy.ma: ~10 ms)
             idx = np.flatnonzero(rigid == r)
             if r == n_dof:
                 continue                                      # the whole block is rigid: no response
