@@ -6,6 +6,14 @@ process itself and of its children (a process pool's workers are its
 children) as the process measured them (``resource.getrusage``). On a
 machine shared with other jobs the wall times stretch; the CPU times show
 what a run costs and, for a parallel run, how the work was split.
+
+The tree's modules are compiled to bytecode (``__pycache__``, as
+``compileall`` writes it) before its first run, so that every run reads
+them as an installed railride's runs do: pip compiles a package's modules
+when it installs it, and an editable install's first run writes them,
+unless ``PYTHONDONTWRITEBYTECODE`` is set (then each run compiles
+railride's ~100 modules again, ~0.09 s of every run's start on the machine
+of ``benchmarks/README.md``).
 """
 
 from __future__ import annotations
@@ -39,9 +47,22 @@ class Run:
         return self.self_cpu_s + self.children_cpu_s
 
 
+_COMPILED: set = set()
+
+
+def compiled(src: Path) -> Path:
+    """``src`` with its modules compiled to bytecode (once per tree and run), as an installed package has them."""
+    if src not in _COMPILED:
+        import compileall
+
+        compileall.compile_dir(str(src), quiet=1)
+        _COMPILED.add(src)
+    return src
+
+
 def env_for(src: str | Path | None = None) -> dict:
-    """The environment of a run of the tree ``src`` (default this checkout's ``src``)."""
-    src = Path(src or ROOT / "src").resolve()
+    """The environment of a run of the tree ``src`` (default this checkout's ``src``), its bytecode compiled."""
+    src = compiled(Path(src or ROOT / "src").resolve())
     return dict(os.environ, PYTHONPATH=str(src) + os.pathsep + os.environ.get("PYTHONPATH", ""), MPLBACKEND="Agg")
 
 

@@ -37,6 +37,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _reference import REFERENCE_US, on_target_machine, reference_us_per_design  # noqa: E402
+from _timing import compiled  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS_S = {"report": 15.0, "lqr": 20.0, "optimize": 10.0}
@@ -63,7 +64,7 @@ def main(argv=None) -> int:
     ap.add_argument("--src", default=str(ROOT / "src"), help="source tree to time (default this checkout's)")
     args = ap.parse_args(argv)
     names = [n.strip() for n in args.only.split(",") if n.strip()]
-    env = dict(os.environ, PYTHONPATH=str(Path(args.src).resolve()) + os.pathsep + os.environ.get("PYTHONPATH", ""),
+    env = dict(os.environ, PYTHONPATH=str(compiled(Path(args.src).resolve())) + os.pathsep + os.environ.get("PYTHONPATH", ""),
                MPLBACKEND="Agg")
     print(f"source tree: {Path(args.src).resolve()}")
     print(f"{'workload':<10}{'seconds':>9}{'ref [us]':>10}{'ref designs':>13}{'at 310 us':>11}{'target':>8}")
