@@ -215,8 +215,8 @@ def _keep_freed_memory() -> bool:
     A batched evaluation allocates its arrays afresh for every chunk (a few
     MB each). By default glibc serves such blocks with ``mmap`` and
     returns them to the system when they are freed, so every chunk faults
-    its memory in again: ~70,000 page faults and ~0.2 s of system time in
-    a serial 201 x 201 track sweep, ~110,000 with ``--workers 2``. With
+    its memory in again: ~54,000 page faults and ~0.15 s of system time in
+    a serial 201 x 201 track sweep, ~107,000 with ``--workers 2``. With
     the mmap threshold at 32 MiB and the trim threshold at 1 GiB (the
     ``mallopt`` parameters ``M_MMAP_THRESHOLD`` and ``M_TRIM_THRESHOLD``,
     also settable as ``MALLOC_MMAP_THRESHOLD_`` / ``MALLOC_TRIM_THRESHOLD_``)
