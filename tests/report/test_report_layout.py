@@ -218,3 +218,48 @@ def test_meanwhile_runs_while_typst_compiles_and_a_failure_still_leaves_no_file(
     with pytest.raises(KeyError):                         # an error of meanwhile itself, after the join
         write_pdf(doc, tmp_path / "y.pdf", "footer", meanwhile=lambda: {}["x"])
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.pdf"]
+
+
+def _bars(n, width_in):
+    """A figure of ``n`` bars, ``width_in`` wide (module level: a worker process draws it by name)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(width_in, 2.0))
+    ax.bar(range(n), [k * k for k in range(n)])
+    ax.set_title(f"{n} bars")
+    return fig
+
+
+def test_figures_drawn_by_the_workers_are_the_serial_bytes_in_the_serial_order():
+    """Document.figure builds and renders each figure where the executor runs it: the same SVG bytes and the
+    same markup as drawn here, the figures in the order they were added, whichever process drew which."""
+    import os
+
+    from railride._executors import executor
+    from railride.report.document import TEXT_WIDTH_IN, Document
+
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("needs two CPUs for --workers 2")
+    figures = [(3, 3.0), (40, 6.5), (7, 2.5), (12, 4.0)]
+
+    def document(ex):
+        doc = Document("figures", executor=ex)
+        for k, (n, w) in enumerate(figures):
+            doc.para(f"Paragraph {k}.")
+            doc.figure(_bars, (n, w), caption=f"Caption {k}.")
+        return doc
+
+    here = document(None)
+    with executor(workers=2) as ex:
+        pooled = document(ex)
+        assert any(not isinstance(d, tuple) for _name, d in pooled.figures)     # submitted, not drawn here
+        drawn = pooled.rendered_figures()
+    assert drawn == here.rendered_figures()
+    assert [name for name, _svg in drawn] == [f"figure-0{k}.svg" for k in range(1, 5)]
+    assert [svg.count(b"<rect") > 0 for _n, svg in drawn] == [True] * 4
+    assert pooled.markup("f") == here.markup("f")
+    widths = re.findall(r'image\("(figure-0\d\.svg)", width: ([\d.]+)%\)', here.markup("f"))
+    assert widths == [(f"figure-0{k}.svg", f"{min(100.0, 100 * w / TEXT_WIDTH_IN):.1f}")
+                      for k, (_n, w) in enumerate(figures, 1)]
+    assert here.markup("f").index("Paragraph 1.") < here.markup("f").index("figure-02.svg") \
+        < here.markup("f").index("Paragraph 2.")

@@ -211,16 +211,17 @@ class Document:
     ----------
     title : str
         Document title (PDF metadata and running footer).
-    parts : list of str
-        Markup, in order.
+    parts : list
+        Markup, in order: strings, and the places of the figures (whose
+        markup is written once the figure's width is known).
     figures : list of tuple
-        ``(file name, SVG bytes)``; with an ``executor``, ``(file name,
-        future of the SVG bytes)`` until :meth:`rendered_figures`.
+        ``(file name, (SVG bytes, width [in]))``; with an ``executor``,
+        ``(file name, future of them)`` until :meth:`rendered_figures`.
     executor : concurrent.futures.Executor, optional
-        Renders the figures (:meth:`figure`) while the document is built
-        further (default: each when it is added, in this process). The
-        bytes are the same. Its tasks must run in processes of their own
-        (matplotlib is not thread-safe).
+        Draws the figures (:meth:`figure`: the figure built and rendered
+        there) while the document is built further (default: each when it
+        is added, in this process). The bytes are the same. Its tasks must
+        run in processes of their own (matplotlib is not thread-safe).
     """
 
     title: str
@@ -299,47 +300,49 @@ class Document:
         if notes:
             self.add("#note[" + " \\\n".join(notes) + "]")
 
-    def figure(self, fig, caption: str) -> None:
+    def figure(self, draw, args=(), *, caption: str) -> None:
         """A matplotlib figure, as vector graphics, placed where it fits (text flows before it).
 
-        The figure is set at its own size (its width is at most the text
-        frame's, :data:`TEXT_WIDTH_IN`), so that its labels print at the size
-        they were drawn at.
+        The figure is built by ``draw(*args)`` and rendered to SVG in one
+        step: here, or with an :attr:`executor` in one of its processes
+        (only the arguments travel, and this process writes the text
+        meanwhile). It is set at its own size (its width is at most the
+        text frame's, :data:`TEXT_WIDTH_IN`), so that its labels print at
+        the size they were drawn at.
 
         Parameters
         ----------
-        fig : matplotlib Figure
-            Closed after it is saved.
+        draw : callable
+            Returns a matplotlib Figure (closed once rendered). With an
+            executor it must be a module-level function and ``args``
+            picklable.
+        args : tuple
+            The arguments of ``draw``.
         caption : str
             Markup.
         """
-        import matplotlib.pyplot as plt
-
-        width_in = fig.get_figwidth()
-        if self.executor is None:
-            svg = _svg(fig)
-        else:                   # drawn on the executor: a pickled figure draws the same bytes
-            import pickle
-
-            svg = self.executor.submit(_svg_of_pickled, pickle.dumps(fig, protocol=pickle.HIGHEST_PROTOCOL))
-        plt.close(fig)
-        width = f"{min(100.0, 100.0 * width_in / TEXT_WIDTH_IN):.1f}%"
         name = f"figure-{len(self.figures) + 1:02d}.svg"
-        self.figures.append((name, svg))
-        self.add(f'#figure(image("{name}", width: {width}), placement: auto, caption: [{caption}])')
+        drawn = _drawn(draw, tuple(args)) if self.executor is None else \
+            self.executor.submit(_drawn, draw, tuple(args))
+        self.figures.append((name, drawn))
+        self.parts.append(_FigurePlace(name, caption))
 
     def rendered_figures(self) -> list:
-        """:attr:`figures` with every SVG drawn: ``[(file name, SVG bytes), ...]``.
+        """Every figure drawn (waiting for the executor's): ``[(file name, SVG bytes), ...]``.
 
         Returns
         -------
         list of tuple
         """
-        self.figures = [(name, svg if isinstance(svg, bytes) else svg.result()) for name, svg in self.figures]
-        return self.figures
+        # collected newest first: a CallerRuns executor runs a task not yet started here when its result is
+        # asked for, and its pool takes the oldest, so that the two meet in the middle (the largest
+        # figures, often the first and the last, do not end up in one process)
+        drawn = {name: d if isinstance(d, tuple) else d.result() for name, d in reversed(self.figures)}
+        self.figures = [(name, drawn[name]) for name, _d in self.figures]
+        return [(name, svg) for name, (svg, _width) in self.figures]
 
     def markup(self, footer: str) -> str:
-        """The whole Typst source: the page setup, then the parts.
+        """The whole Typst source: the page setup, then the parts (once every figure is drawn).
 
         Parameters
         ----------
@@ -350,7 +353,22 @@ class Document:
         -------
         str
         """
-        return _PREAMBLE.format(title=_math_string(self.title), footer=esc(footer)) + "\n".join(self.parts)
+        self.rendered_figures()
+        widths = {name: width for name, (_svg, width) in self.figures}
+        return _PREAMBLE.format(title=_math_string(self.title), footer=esc(footer)) + "\n".join(
+            p if isinstance(p, str) else p.markup(widths[p.name]) for p in self.parts)
+
+
+@dataclass(frozen=True)
+class _FigurePlace:
+    """Where a figure of :meth:`Document.figure` goes in the markup; its width is known once it is drawn."""
+
+    name: str
+    caption: str
+
+    def markup(self, width_in: float) -> str:
+        width = f"{min(100.0, 100.0 * width_in / TEXT_WIDTH_IN):.1f}%"
+        return f'#figure(image("{self.name}", width: {width}), placement: auto, caption: [{self.caption}])\n'
 
 
 #: The page setup: A4, 2 cm margins, one text font, numbered sections, tables
@@ -387,15 +405,13 @@ def _svg(fig) -> bytes:
     return buf.getvalue()
 
 
-def _svg_of_pickled(payload: bytes) -> bytes:
-    """Top-level (picklable) task of :meth:`Document.figure`: :func:`_svg` of a pickled figure."""
-    import pickle
-
+def _drawn(draw, args: tuple) -> tuple:
+    """Top-level (picklable) task of :meth:`Document.figure`: ``(SVG bytes, width [in])`` of ``draw(*args)``."""
     import matplotlib.pyplot as plt
 
-    fig = pickle.loads(payload)
+    fig = draw(*args)
     try:
-        return _svg(fig)
+        return _svg(fig), fig.get_figwidth()
     finally:
         plt.close(fig)
 

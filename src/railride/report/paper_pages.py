@@ -51,9 +51,6 @@ def _audit(doc, a):
 
 
 def _reproduction(doc, r, rp):
-    from ..plotting.reproduction_plots import plot_ride_index_over_time, plot_time_history
-    from ..plotting.study_plots import panel_grid
-
     s = r.settings
     t4 = r.table4
     doc.heading("Reproduction of the paper's Tables 4 and 5")
@@ -98,7 +95,21 @@ def _reproduction(doc, r, rp):
     doc.table(["reading of “2 π Hz”", "$f$ [Hz]", "body", "bogies", "ride index", "all"], rows,
               caption="The input frequency: geometric-mean ratio of the model to the paper over the values the "
                       "paper quotes (1 = perfect).")
-    # one page of small multiples: the body pitch and the ride index (Figs. 7, 14), then the eight others
+    doc.figure(_sine_figure, (r,),
+               caption="The sine experiment from rest without (grey, dashed) and with (blue) longitudinal dampers: "
+                       "the body pitch acceleration (the paper's Fig. 7), the ride index over time (Fig. 14; the "
+                       "running Eq. (1) on the RMS from 0 to t, grey without and blue with the dampers) and the "
+                       "other eight accelerations (Figs. 5, 6, 8–12). \\*: the start-up transient is clipped to "
+                       "show the steady state.")
+
+
+def _sine_figure(r):
+    """The reproduction's page of small multiples (``r``: :class:`~railride.paper.reproduction.Reproduction`):
+    the body pitch and the ride index over time (the paper's Figs. 7 and 14), then the eight other
+    accelerations, without and with the longitudinal dampers."""
+    from ..plotting.reproduction_plots import plot_ride_index_over_time, plot_time_history
+    from ..plotting.study_plots import panel_grid
+
     fig, axes = panel_grid(5, 2, 0.95, 6.5, legend_rows=1)
     outputs = ["theta_c_ddot", None, "z_c_ddot", "x_c_ddot", "z_b1_ddot", "x_b1_ddot", "theta_b1_ddot", "z_b2_ddot",
                "x_b2_ddot", "theta_b2_ddot"]
@@ -118,11 +129,7 @@ def _reproduction(doc, r, rp):
             ax.get_legend().remove()
     handles, labels = axes.flat[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False, borderaxespad=0.2)
-    doc.figure(fig, "The sine experiment from rest without (grey, dashed) and with (blue) longitudinal dampers: the "
-                    "body pitch acceleration (the paper's Fig. 7), the ride index over time (Fig. 14; the running "
-                    "Eq. (1) on the RMS from 0 to t, grey without and blue with the dampers) and the other eight "
-                    "accelerations (Figs. 5, 6, 8–12). \\*: the start-up transient is clipped to show the steady "
-                    "state.")
+    return fig
 
 
 def lay_out_paper(doc, paper) -> None:

@@ -177,9 +177,6 @@ def _index_cells(v):
 
 
 def _section_comfort(doc, res):
-
-    from ..plotting.study_plots import design_legend, design_styles, panel_grid, plot_design_psd
-
     s = res.study
     names = [d.name for d in s.designs]
     comps = {(c.design, *c.key): c for c in res.comparisons}
@@ -225,13 +222,23 @@ def _section_comfort(doc, res):
                   "Ranking of the designs",
                   notes=[f"Lead: how much lower the best design's RMS is than the runner-up's; it counts from "
                          f"{s.significance_pct:g} % (the study's threshold)."])
+    if not res.psds:
+        return
+    doc.figure(_psd_figure, (res.psds, names, [float(v) for v in s.case.speeds_kmh]),
+               caption=f"PSDs of the weighted responses on {esc(s.case.tracks[0])}: one row per floor point "
+                       f"({_w(floor[0][1]) if floor else ''}) and the We-weighted body pitch, one column per speed; "
+                       "the top five decades are shown.")
+
+
+def _psd_figure(psds, names, speeds):
+    """The figure of the comfort section: the PSDs of ``psds`` (:attr:`StudyResult.psds`), one panel per
+    signal and speed (``speeds`` [km/h]), one curve per design of ``names``."""
+    from ..plotting.study_plots import design_legend, design_styles, panel_grid, plot_design_psd
+
     styles = design_styles(names)
     by_signal = {}
-    for (o, w, v), by in res.psds.items():
+    for (o, w, v), by in psds.items():
         by_signal.setdefault((o, w), {})[v] = by
-    if not by_signal:
-        return
-    speeds = [float(v) for v in s.case.speeds_kmh]
     panels = [((o, w), v) for (o, w) in by_signal for v in speeds if v in by_signal[(o, w)]]
     # one row per signal and one column per speed; a single speed: the signals side by side
     ncol = len(speeds) if len(speeds) > 1 else min(2, len(panels))
@@ -247,19 +254,12 @@ def _section_comfort(doc, res):
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
     design_legend(fig, styles)
-    doc.figure(fig, f"PSDs of the weighted responses on {esc(s.case.tracks[0])}: one row per floor point "
-                    f"({_w(floor[0][1]) if floor else ''}) and the We-weighted body pitch, one column per speed; the "
-                    "top five decades are shown.")
+    return fig
 
 
 def _section_resonances(doc, res):
-
-    from ..plotting.study_plots import design_legend, design_styles, panel_grid, plot_design_transmissibility
-
     s = res.study
-    styles = design_styles([d.name for d in s.designs])
-    items = list(res.transmissibility.items())
-    if not items:
+    if not res.transmissibility:
         return
     doc.heading("Resonances")
     doc.para(f"Frequency responses from the coherent four-wheel track input at {s.case.speeds_kmh[0]:g} km/h (the "
@@ -268,17 +268,9 @@ def _section_resonances(doc, res):
              "the lobes of the wheelbase and bogie-spacing filtering, which are not resonances of the vehicle. The "
              "markers sit on the plotted (coherent) curves at the resonance frequencies; the table gives the "
              "magnitude of the single-wheel response, which is smaller than the coherent one.")
-    ncol = 2 if len(items) > 1 else 1
-    nrow = (len(items) + ncol - 1) // ncol
-    fig, axes = panel_grid(nrow, ncol, 1.6, _FIG_W, legend_rows=_legend_rows(styles))
-    for ax, (o, by) in zip(axes.flat, items):
-        plot_design_transmissibility(by, res.peaks[o], styles, ax=ax, legend=False,
-                                     title=_point(o) if o != "theta_c_ddot" else "body pitch")
-    for ax in list(axes.flat)[len(items):]:
-        ax.set_visible(False)
-    design_legend(fig, styles)
-    doc.figure(fig, "Magnitude of the response per metre of coherent track input, one curve per design; markers "
-                    "at the vehicle's resonances.")
+    doc.figure(_resonance_figure, (res.transmissibility, res.peaks, [d.name for d in s.designs]),
+               caption="Magnitude of the response per metre of coherent track input, one curve per design; "
+                       "markers at the vehicle's resonances.")
     for group, unit in (([o for o in res.peaks if o != "theta_c_ddot"], "(m/s²)/m"),
                         ([o for o in res.peaks if o == "theta_c_ddot"], "(rad/s²)/m")):
         rows = []
@@ -298,19 +290,48 @@ def _section_resonances(doc, res):
                              "(Modes)."] if kind == "body pitch" or "theta_c_ddot" not in res.peaks else ())
 
 
-def _section_speed(doc, res):
+def _resonance_figure(transmissibility, peaks, names):
+    """The figure of the resonances section: ``transmissibility`` (:attr:`StudyResult.transmissibility`) with
+    the markers of ``peaks``, one panel per output, one curve per design of ``names``."""
+    from ..plotting.study_plots import design_legend, design_styles, panel_grid, plot_design_transmissibility
 
+    styles = design_styles(names)
+    items = list(transmissibility.items())
+    ncol = 2 if len(items) > 1 else 1
+    nrow = (len(items) + ncol - 1) // ncol
+    fig, axes = panel_grid(nrow, ncol, 1.6, _FIG_W, legend_rows=_legend_rows(styles))
+    for ax, (o, by) in zip(axes.flat, items):
+        plot_design_transmissibility(by, peaks[o], styles, ax=ax, legend=False,
+                                     title=_point(o) if o != "theta_c_ddot" else "body pitch")
+    for ax in list(axes.flat)[len(items):]:
+        ax.set_visible(False)
+    design_legend(fig, styles)
+    return fig
+
+
+def _section_speed(doc, res):
+    s = res.study
+    if not res.speed_sweeps:
+        return
+    lo, hi = s.case.speed_range_kmh
+    doc.heading("Ride over speed")
+    doc.para(f"Every floor point (the car centre always) and the body pitch on {esc(s.case.tracks[0])} from {lo:g} "
+             f"to {hi:g} km/h; dotted lines mark the speeds of the comfort tables.")
+    doc.figure(_speed_figure, (res.speed_sweeps, [d.name for d in s.designs], list(s.case.speeds_kmh)),
+               caption="Comfort index against speed, one curve per design (Sperling $W_z$ for the floor, the "
+                       "paper pitch index for the body pitch).")
+
+
+def _speed_figure(speed_sweeps, names, speeds_kmh):
+    """The figure of the ride-over-speed section: ``speed_sweeps`` (:attr:`StudyResult.speed_sweeps`), one
+    panel per signal, one curve per design of ``names``, dotted lines at ``speeds_kmh`` [km/h]."""
     from ..comfort.naming import comfort_indices
     from ..plotting.study_plots import design_legend, design_styles, panel_grid, plot_design_speed
 
-    s = res.study
-    names = [d.name for d in s.designs]
     styles = design_styles(names)
     groups = {}
-    for (name, o, w), sw in res.speed_sweeps.items():
+    for (name, o, w), sw in speed_sweeps.items():
         groups.setdefault((o, w), {})[name] = sw
-    if not groups:
-        return
     ncol = 2 if len(groups) > 1 else 1
     nrow = (len(groups) + ncol - 1) // ncol
     fig, axes = panel_grid(nrow, ncol, 1.6, _FIG_W, legend_rows=_legend_rows(names), title_lines=2)
@@ -320,49 +341,25 @@ def _section_speed(doc, res):
         key = keys[0] if keys and keys[0] in ("sperling_wz", "paper_pitch_index") else None
         plot_design_speed(by, styles, key, ax=ax, legend=False,
                           title=(f"{_point(o)}, {weighting_label(w)}" if o != "theta_c_ddot" else "body pitch"))
-        for v in s.case.speeds_kmh:
+        for v in speeds_kmh:
             ax.axvline(v, color="0.6", lw=0.7, ls=":")
     for ax in list(axes.flat)[len(groups):]:
         ax.set_visible(False)
     design_legend(fig, styles)
-    lo, hi = s.case.speed_range_kmh
-    doc.heading("Ride over speed")
-    doc.para(f"Every floor point (the car centre always) and the body pitch on {esc(s.case.tracks[0])} from {lo:g} "
-             f"to {hi:g} km/h; dotted lines mark the speeds of the comfort tables.")
-    doc.figure(fig, "Comfort index against speed, one curve per design (Sperling $W_z$ for the floor, the paper "
-                    "pitch index for the body pitch).")
+    return fig
 
 
 def _section_flexibility(doc, res):
-
-    from ..plotting.study_plots import (design_legend, design_styles, panel_grid, plot_design_speed,
-                                        plot_floor_profile)
-
     s = res.study
-    names = [d.name for d in s.designs]
-    styles = design_styles(names)
     doc.heading("Car-body flexibility")
     doc.para("The car body carries vertical bending modes (free-free Euler–Bernoulli beam of uniform mass, or the "
              "mode shapes of an FE model; see docs/flexible.md): the secondary suspension acts on the bending line "
              "at the pivots and the secondary longitudinal links on its slope, $h_\"2c\"$ below the neutral axis. "
              "Each design is compared with the same design on a rigid body. Not modelled: shear deformation, "
              "rotary inertia of the sections, longitudinal flexibility, flexible bogies.")
-    fig, axes = panel_grid(1, 2, 1.8, _FIG_W, legend_rows=_legend_rows([*names, "flexible", "rigid"]),
-                           title_lines=2)
-    axes = axes[0]
-    plot_floor_profile(res.flexibility, styles, ax=axes[0], legend=False)
-    sweeps, st2 = {}, {}
-    for name, r in res.flexibility.items():
-        sweeps[f"{name}, flexible"] = r.speed_sweep_flexible
-        sweeps[f"{name}, rigid body"] = r.speed_sweep_rigid
-        st2[f"{name}, flexible"] = dict(styles[name], linestyle="-")
-        st2[f"{name}, rigid body"] = dict(styles[name], linestyle=":")
-    key = "sperling_wz" if (next(iter(res.flexibility.values())).weighting or "").startswith("sperling") else None
-    plot_design_speed(sweeps, st2, key, ax=axes[1], legend=False, title="car centre over speed")
-    design_legend(fig, styles, extra=[("flexible body", {"color": "0.3", "linestyle": "-"}),
-                                      ("rigid body", {"color": "0.3", "linestyle": ":"})])
-    doc.figure(fig, "Floor comfort along the car at the first speed (left) and at the car centre over speed "
-                    "(right): flexible car body (solid) against the rigid body (dotted).")
+    doc.figure(_flexibility_figure, (res.flexibility, [d.name for d in s.designs]),
+               caption="Floor comfort along the car at the first speed (left) and at the car centre over speed "
+                       "(right): flexible car body (solid) against the rigid body (dotted).")
     rows = []
     for name, r in res.flexibility.items():
         for i in sorted({0, int(np.argmin(np.abs(r.xi_m))), len(r.xi_m) - 1}):
@@ -371,6 +368,30 @@ def _section_flexibility(doc, res):
                          pct(100 * (r.rms_flexible[i] / r.rms_rigid[i] - 1))])
     doc.table(["design", "bending modes [Hz]", "floor position $xi$ [m]", "rigid: RMS [m/s²]",
                "flexible: RMS [m/s²]", "change [%]"], rows, align="lrrrrr")
+
+
+def _flexibility_figure(flexibility, names):
+    """The figure of the flexibility section: ``flexibility`` (:attr:`StudyResult.flexibility`) along the car
+    and over speed, flexible body against rigid, one colour per design of ``names``."""
+    from ..plotting.study_plots import (design_legend, design_styles, panel_grid, plot_design_speed,
+                                        plot_floor_profile)
+
+    styles = design_styles(names)
+    fig, axes = panel_grid(1, 2, 1.8, _FIG_W, legend_rows=_legend_rows([*names, "flexible", "rigid"]),
+                           title_lines=2)
+    axes = axes[0]
+    plot_floor_profile(flexibility, styles, ax=axes[0], legend=False)
+    sweeps, st2 = {}, {}
+    for name, r in flexibility.items():
+        sweeps[f"{name}, flexible"] = r.speed_sweep_flexible
+        sweeps[f"{name}, rigid body"] = r.speed_sweep_rigid
+        st2[f"{name}, flexible"] = dict(styles[name], linestyle="-")
+        st2[f"{name}, rigid body"] = dict(styles[name], linestyle=":")
+    key = "sperling_wz" if (next(iter(flexibility.values())).weighting or "").startswith("sperling") else None
+    plot_design_speed(sweeps, st2, key, ax=axes[1], legend=False, title="car centre over speed")
+    design_legend(fig, styles, extra=[("flexible body", {"color": "0.3", "linestyle": "-"}),
+                                      ("rigid body", {"color": "0.3", "linestyle": ":"})])
+    return fig
 
 
 def _effect_notes(o, e, sig):
@@ -404,11 +425,23 @@ def _effect_notes(o, e, sig):
     return out
 
 
-def _section_optimization(doc, res):
+def _weight_map_figure(maps, optimum, significance_pct):
+    """The figure of the optimization section: one contour map per ``(label, primary weights, secondary
+    weights, values, colour-bar label)`` of ``maps``, the ``optimum`` starred, contours in steps of
+    ``significance_pct`` [%]."""
     import matplotlib.pyplot as plt
 
     from ..plotting.study_plots import plot_weight_map
 
+    fig, axes = plt.subplots(1, len(maps), squeeze=False, figsize=(min(_FIG_W, 3.25 * len(maps)), 3.0),
+                             layout="constrained")
+    for ax, m in zip(axes[0], maps):
+        plot_weight_map(m[1], m[2], m[3], optimum, significance_pct, m[4], ax=ax)
+        ax.set_title(f"{m[0]}\n{ax.get_title()}", fontsize=8)
+    return fig
+
+
+def _section_optimization(doc, res):
     o = res.optimization
     e = res.optimization_effect
     s = res.study
@@ -482,13 +515,9 @@ def _section_optimization(doc, res):
         doc.para(f"No map of the {esc(m[0])}: over the whole grid of weights it varies by {span:.2f} % only, "
                  f"inside one {sig:g} % significance step.")
     if drawn:
-        fig, axes = plt.subplots(1, len(drawn), squeeze=False, figsize=(min(_FIG_W, 3.25 * len(drawn)), 3.0),
-                                 layout="constrained")
-        for ax, (m, _span) in zip(axes[0], drawn):
-            plot_weight_map(m[1], m[2], m[3], o.optimum, sig, m[4], ax=ax)
-            ax.set_title(f"{m[0]}\n{ax.get_title()}", fontsize=8)
-        doc.figure(fig, "The measures over the stage weights (brute-force grid), contoured in steps of the "
-                        f"{sig:g} % threshold; star: the objective's optimum.")
+        doc.figure(_weight_map_figure, ([m for m, _span in drawn], o.optimum, sig),
+                   caption="The measures over the stage weights (brute-force grid), contoured in steps of the "
+                           f"{sig:g} % threshold; star: the objective's optimum.")
     elif e is not None and not maps:
         doc.para("No map: the optimization varies the four coefficient weights (a map needs the two stage "
                  "weights).", small=True)
@@ -736,10 +765,10 @@ def study_document(res, sections=None, progress=None, executor=None) -> tuple[Do
 
 
 def _ready_to_draw() -> None:
-    """Import pyplot and the document's figure code (a worker, while this process writes the text)."""
+    """Import pyplot and the figures' plotting code (a worker, while this process writes the text)."""
     import matplotlib.pyplot  # noqa: F401
 
-    from . import document  # noqa: F401
+    from ..plotting import reproduction_plots, study_plots  # noqa: F401
 
 
 def build_study_report(study, out_path, sections=None, progress=None, executor=None, source_dir=None,
