@@ -173,7 +173,8 @@ def integration_grid(track, speed_kmh, params: VehicleParameters | None = None, 
                                  f"or lower f_max_hz)")
             parts.append(np.linspace(f_lo, lin_hi, n))
     parts.append(np.array([c for c in corners if f_lo < c < f_hi]))
-    f = np.unique(np.concatenate(parts))
+    f = np.sort(np.concatenate(parts))      # sorted and unique, as np.unique (which imports numpy.ma: 15 ms)
+    f = f[np.concatenate(([True], f[1:] != f[:-1]))] if f.size else f
     return f[(f >= f_lo) & (f <= f_hi)]
 
 
