@@ -514,6 +514,23 @@ def test_emit_json_with_a_value_encoded_beforehand_writes_the_same_bytes(capsys)
     assert json.loads(capsys.readouterr().out)["study"] == {"other": 1}
 
 
+@pytest.mark.skipif(_executors.usable_cpus() < 2, reason="--workers 2 needs two CPUs")
+def test_json_aside_encodes_in_the_pool_and_writes_the_same_bytes(capsys):
+    from railride.cli._common import emit_json, json_aside
+
+    grid = np.random.default_rng(5).uniform(0.0, 2.0, size=(30, 40))
+    grid[3, 4] = np.inf                                          # non-finite: null, as emit_json writes it
+    obj = {"rms": grid.tolist(), "index": (2 * grid).tolist(), "out": None, "provenance": {"v": 1}}
+    emit_json(obj)
+    plain = capsys.readouterr().out
+    assert json_aside(None, obj, ["index"]) == {}                # serial: nothing aside
+    with _executors.executor(workers=2) as ex:
+        aside = json_aside(ex, obj, ["index", "missing"])
+        assert list(aside) == ["index"] and aside["index"][0] is obj["index"]
+        emit_json(obj, aside)
+    assert capsys.readouterr().out == plain
+
+
 _FAULTS = ("import resource, sys, numpy as np\n"
            "from railride.cli import _keep_freed_memory\n"
            "applied = _keep_freed_memory() if sys.argv[1] == '1' else None\n"

@@ -459,9 +459,12 @@ def emit_json(obj, encoded=None) -> None:
 
     A dict gets ``provenance`` (:func:`provenance` of the running command's
     options) unless it already has one. ``encoded``: ``{key: (value,
-    json_text(value))}`` of values encoded beforehand (e.g. while Typst
-    compiled a report); the text is used where ``obj[key]`` is still that
-    value, and the output is the same bytes as without it.
+    text)}`` of values encoded elsewhere, ``text`` being
+    ``json_text(value)`` (e.g. encoded while Typst compiled a report) or a
+    future of it (:func:`json_aside`: a pool worker encoding one of a
+    sweep's maps while this process encodes the rest; its result is asked
+    for once the rest is encoded). The text is used where ``obj[key]`` is
+    still that value, and the output is the same bytes as without it.
     """
     if isinstance(obj, dict) and "provenance" not in obj:
         obj = {**obj, "provenance": provenance(_CURRENT_ARGS)}
@@ -474,8 +477,56 @@ def emit_json(obj, encoded=None) -> None:
     marks = {k: f"railride-encoded-{k}-{secrets.token_hex(16)}" for k in done}
     body = json_text({**obj, **marks})
     for k, mark in marks.items():               # a JSON object's value is its own text: spliced whole
-        body = body.replace(json.dumps(mark), done[k], 1)
+        text = done[k] if isinstance(done[k], str) else done[k].result()
+        body = body.replace(json.dumps(mark), text, 1)
     sys.stdout.write(body + "\n")
+
+
+def json_aside(executor, obj: dict, keys) -> dict:
+    """``encoded`` for :func:`emit_json`: ``obj[key]`` encoded by a pool worker, for each of ``keys``.
+
+    With a :class:`railride._executors.CallerRuns` (``--workers 2`` or
+    more), whose pool workers are free once the computation is done, each
+    value is sent to the pool and encoded there (:func:`json_text`) while
+    this process encodes the rest; otherwise (serial, dask) nothing:
+    ``{}``. The keys not in ``obj`` are left out. Call inside the
+    ``executor`` block, and emit before it ends.
+
+    The hand-over to the pool is done by threads of this process, which
+    need the GIL; :func:`json.dumps` holds it from start to end. So this
+    waits a few milliseconds (asleep: the GIL free) before it returns,
+    for the value to be sent before this process starts encoding: sent
+    later, the worker would only start once this process had finished its
+    part. (Measured on a 201 x 201 sweep: 45-50 ms to emit against 85 ms
+    in one process; with no wait, no gain.)
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor or None
+        The run's executor.
+    obj : dict
+        The JSON-ready object that :func:`emit_json` will write.
+    keys : iterable of str
+        The keys of its large values (e.g. a sweep's maps).
+
+    Returns
+    -------
+    dict
+        ``{key: (obj[key], future of its text)}``.
+    """
+    from .._executors import CallerRuns
+
+    if not isinstance(executor, CallerRuns):
+        return {}
+    import time
+
+    out = {k: (obj[k], executor.submit(json_text, obj[k])) for k in keys if k in obj}
+    time.sleep(_HAND_OVER_S)
+    return out
+
+
+#: How long :func:`json_aside` leaves the GIL to the pool's hand-over threads. [s]
+_HAND_OVER_S = 0.003
 
 
 def atomic_output(path, suffix: str | None = None, label: str = "file"):

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from .._errors import ParameterError
 from ._common import (Progress, add_case_options, add_executor_options, add_json_option, add_vehicle_options,
-                      case_from_args, check_grid_cells, emit_json, executor_from_args, figure_from_args, parse_float,
-                      parse_range, vehicle_from_args, write_figure)
+                      case_from_args, check_grid_cells, emit_json, executor_from_args, figure_from_args, json_aside,
+                      parse_float, parse_range, vehicle_from_args, write_figure)
 
 __all__ = ["register", "run"]
 
@@ -72,12 +72,14 @@ def run(args):
         res = sweep(wp, ws, case=case_from_args(args), output=args.output, weighting=args.weighting,
                     executor=ex, params=params, formulation=args.formulation, progress=progress,
                     constants=axes or None)
-    progress.done()
-    if args.out:
-        _save_plot(res, args.out, getattr(args, "significance_pct", 1.0))
-    if args.json:
-        emit_json({**res.to_dict(), "out": args.out})
-        return 0
+        progress.done()
+        if args.out:
+            _save_plot(res, args.out, getattr(args, "significance_pct", 1.0))
+        if args.json:
+            d = {**res.to_dict(), "out": args.out}
+            # the index map encoded by the pool's worker while this process encodes the RMS map
+            emit_json(d, json_aside(ex, d, [res.index_key] if res.index_key else []))
+            return 0
     from ..comfort.naming import index_label
 
     o = res.optimum
