@@ -2,7 +2,7 @@
 
 Usage (repository root)::
 
-    .venv/bin/python benchmarks/bench_parallel.py [--repeats 5] [--workers 2] [--only sweep,report]
+    .venv/bin/python benchmarks/bench_parallel.py [--repeats 7] [--workers 2] [--only sweep,report]
                                                   [--study FILE.toml] [--src DIR]
 
 Workloads (each run a fresh ``railride`` process):
@@ -15,14 +15,16 @@ Workloads (each run a fresh ``railride`` process):
   ``benchmarks/studies/five-designs.toml``: five designs, three speeds, an
   optimization and two active layouts).
 
-Serial and parallel runs alternate ``--repeats`` times (default 5), so a
+Serial and parallel runs alternate ``--repeats`` times (default 7), so a
 change of the machine's load hits both. The speed-up is the fastest serial
 run over the fastest parallel one, as :mod:`timeit` advises: the slower runs
 are slowed by other work on the machine, not by railride. This matters here:
 the virtual machines these benchmarks run on share their host, and a fixed
 pure-Python loop, timed before every run (the ``host`` figure), takes up to
 1.8 times as long from one second to the next with nothing else running in
-the machine. The median of the pairs' ratios is printed beside it.
+the machine, and not on both cores alike (one may run it in half the time
+the other takes): a serial run needs one fast core, a parallel run two. The
+median of the pairs' ratios is printed beside it.
 
 Printed per workload: the serial baseline (fastest and median wall time,
 CPU time), the parallel run (fastest and median wall time, CPU time of the
@@ -75,7 +77,7 @@ def host_probe_s() -> float:
     return best
 
 
-def measure(name, workers=2, repeats=5, study=STUDY, src=None):
+def measure(name, workers=2, repeats=7, study=STUDY, src=None):
     """Serial and parallel runs of one workload, alternating: a dict of the figures."""
     env = env_for(src)
     with tempfile.TemporaryDirectory() as tmp:
@@ -123,7 +125,7 @@ def line(info) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=5, help="runs of each (default 5)")
+    ap.add_argument("--repeats", type=int, default=7, help="runs of each (default 7)")
     ap.add_argument("--workers", type=int, default=2, help="the parallel runs' --workers (default 2)")
     ap.add_argument("--only", default="sweep,report", help="comma list of sweep, report, sweep-large")
     ap.add_argument("--study", default=str(STUDY), help="the study of the report workload")

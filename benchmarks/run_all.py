@@ -18,9 +18,9 @@ Runs, each beside the reference per-design python-control loop
   exponentials) on random designs, rigid and one bending mode, largest
   relative difference <= 1e-9;
 - ``parallel``: ``bench_parallel.py`` (the 201 x 201 track sweep and the
-  five-design study report, serial against ``--workers 2`` alternating:
-  speed-up at least 1.6 each, the serial baseline beside it, the outputs
-  identical);
+  five-design study report, serial against ``--workers 2`` alternating,
+  7 pairs each: speed-up at least 1.6 each, the serial baseline beside it,
+  the outputs identical);
 - ``reports``: ``bench_reports.py`` (the default report and
   ``examples/study.toml`` at most 25, the five-design study at most 45, in
   units of 1,000 reference designs);
@@ -133,7 +133,7 @@ def _parallel(rows, quick):
     labels = {"sweep": "--workers 2: 201 x 201 track sweep", "report": "--workers 2: five-design study report"}
     for name in ("sweep", "report"):
         try:
-            info = measure(name, 2, 1 if quick else 5)
+            info = measure(name, 2, 1 if quick else 7)
         except RuntimeError as exc:
             rows.append((labels[name], f">= x{TARGET:g} serial", f"failed: {exc}", "NOT MET"))
             continue
