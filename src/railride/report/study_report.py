@@ -764,13 +764,6 @@ def study_document(res, sections=None, progress=None, executor=None) -> tuple[Do
     return doc, chosen
 
 
-def _ready_to_draw() -> None:
-    """Import pyplot and the figures' plotting code (a worker, while this process writes the text)."""
-    import matplotlib.pyplot  # noqa: F401
-
-    from ..plotting import reproduction_plots, study_plots  # noqa: F401
-
-
 def build_study_report(study, out_path, sections=None, progress=None, executor=None, source_dir=None,
                        meanwhile=None) -> dict:
     """Evaluate a study and write its PDF report atomically.
@@ -825,8 +818,6 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
     res = study if isinstance(study, StudyResult) else evaluate_study(
         study, executor=executor, progress=(lambda stage, detail: progress(stage)) if progress else None,
         parts=parts)
-    if hasattr(executor, "submit_idle"):
-        executor.submit_idle(_ready_to_draw)        # a worker without a task imports pyplot meanwhile
     # figures are drawn on the executor only where its tasks run in processes (matplotlib is
     # not thread-safe)
     drawing = executor if in_other_processes(executor) else None
