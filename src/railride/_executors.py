@@ -406,8 +406,7 @@ class CallerRuns:
         """A task for each pool worker, run when it has no task and finds none waiting, e.g. an import.
 
         For work that later tasks would otherwise do first (importing what
-        the tasks import, or the plotting library before the figures are
-        drawn), in what would be idle time. One copy per pool process (a
+        the tasks import), in what would be idle time. One copy per pool process (a
         copy goes to whichever worker is free, so with more than one a
         worker may take two and another none: the work must be harmless to
         repeat, as an import is); each at once if a worker is free and the

@@ -497,8 +497,8 @@ def json_aside(executor, obj: dict, keys) -> dict:
     waits a few milliseconds (asleep: the GIL free) before it returns,
     for the value to be sent before this process starts encoding: sent
     later, the worker would only start once this process had finished its
-    part. (Measured on a 201 x 201 sweep: 45-50 ms to emit against 85 ms
-    in one process; with no wait, no gain.)
+    part. (Measured on a 201 x 201 sweep: 45-54 ms to emit against 83-86
+    ms in one process; with no wait, no gain.)
 
     Parameters
     ----------
