@@ -37,9 +37,14 @@ the command's own and N - 1 forked workers
 serial CPU / ((main CPU + workers' CPU) / N), the speed-up if the N
 processes were busy all the time; wall time above that is time a process
 waited (the start, the PDF). The host figure is the slowest over the
-fastest of the probe loops: near 1 on a steady host; above about 1.3 the
-medians mean little. On a loaded machine (load average above the cores) no
-verdict is meaningful; the script says so.
+fastest of the probe loops: near 1 on a steady host. Above 1.3
+(:data:`STEADY`, the rule of ``bench_workloads.py`` and ``bench_reports.py``
+for a reference timed before and after) the host's speed changed during
+the series and no verdict is given (``no verdict (host unsteady)``): the
+fastest serial run then is one that had a fast core to itself, which the
+parallel run, needing both, seldom matches (``docs/scaling.md``). The
+figures are printed all the same. On a loaded machine (load average above
+the cores) no verdict is meaningful; the script says so.
 """
 
 from __future__ import annotations
@@ -56,6 +61,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _timing import ROOT, env_for, median, run_cli  # noqa: E402
 
 TARGET = 1.6
+#: The host figure (slowest over fastest probe loop of a series) above which the series gives no
+#: verdict: the host's speed changed during it (the rule of bench_workloads.py and bench_reports.py)
+STEADY = 1.3
 SWEEP = ["sweep", "--primary", "0:3:201", "--secondary", "0:3:201", "--case", "track", "--json"]
 #: A sweep four times as large (no target: it shows how the speed-up grows with the work)
 SWEEP_LARGE = ["sweep", "--primary", "0:3:401", "--secondary", "0:3:401", "--case", "track", "--json"]
@@ -111,6 +119,8 @@ def verdict(info) -> str:
         return "NOT MET (output differs)"
     if info["name"] == "sweep-large":
         return "measured"
+    if info["host_spread"] > STEADY:
+        return "no verdict (host unsteady)"
     return "PASS" if info["speedup"] >= TARGET else "NOT MET"
 
 

@@ -20,7 +20,8 @@ Runs, each beside the reference per-design python-control loop
 - ``parallel``: ``bench_parallel.py`` (the 201 x 201 track sweep and the
   five-design study report, serial against ``--workers 2`` alternating,
   7 pairs each: speed-up at least 1.6 each, the serial baseline beside it,
-  the outputs identical);
+  the outputs identical; no verdict when the host's speed changed during
+  the series, its host figure above 1.3);
 - ``reports``: ``bench_reports.py`` (the default report and
   ``examples/study.toml`` at most 25, the five-design study at most 45, in
   units of 1,000 reference designs);
