@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from railride._errors import ParameterError, RailrideError, SignalError, WeightingError
@@ -30,6 +30,7 @@ def test_rms_of_a_constant_is_its_magnitude(c, n):
 
 
 @given(x=st.lists(unit, min_size=2, max_size=200), e=exponents)
+@example(x=[4.0317055852118545e-95, 1.0], e=-227)     # found by hypothesis: a subnormal running RMS
 @settings(suppress_health_check=[HealthCheck.too_slow])
 def test_metrics_scale_linearly_over_the_float_range(x, e):
     x = np.asarray(x)
@@ -44,7 +45,11 @@ def test_metrics_scale_linearly_over_the_float_range(x, e):
         assert maximum_transient_vibration_value(x * c, fs) == pytest.approx(
             c * maximum_transient_vibration_value(x, fs), rel=1e-12)
     r = running_rms(x * c, fs, 0.05)
-    assert np.all(np.isfinite(r)) and np.allclose(r, c * running_rms(x, fs, 0.05), rtol=1e-12, atol=0)
+    # a window of only tiny samples can have a subnormal RMS, whose spacing is absolute (4.9e-324):
+    # the scaled sample (1/2 spacing), the result (1/2) and c * the unscaled result (1/2) are each
+    # rounded to it, and the RMS moves no more than its samples do, so 2 spacings cover them
+    tiny = 2 * np.finfo(float).smallest_subnormal
+    assert np.all(np.isfinite(r)) and np.allclose(r, c * running_rms(x, fs, 0.05), rtol=1e-12, atol=tiny)
 
 
 def test_issue_examples_of_underflow_and_overflow():
