@@ -18,10 +18,11 @@ Runs, each beside the reference per-design python-control loop
   exponentials) on random designs, rigid and one bending mode, largest
   relative difference <= 1e-9;
 - ``parallel``: ``bench_parallel.py`` (the 201 x 201 track sweep and the
-  five-design study report, serial against ``--workers 2`` alternating,
-  7 pairs each: speed-up at least 1.6 each, the serial baseline beside it,
-  the outputs identical; no verdict when the host's speed changed during
-  the series, its host figure above 1.3);
+  five-design study report, serial against ``--workers 2`` alternating
+  with the host's CPUs sampled throughout, until 7 (sweep) or 5 (report)
+  pairs were steady, both CPUs at one speed, or three times as many ran:
+  speed-up at least 1.6 each, the serial baseline beside it, the outputs
+  identical; no verdict with fewer than 3 steady pairs);
 - ``reports``: ``bench_reports.py`` (the default report and
   ``examples/study.toml`` at most 25, the five-design study at most 45, in
   units of 1,000 reference designs);
@@ -134,7 +135,9 @@ def _parallel(rows, quick):
     labels = {"sweep": "--workers 2: 201 x 201 track sweep", "report": "--workers 2: five-design study report"}
     for name in ("sweep", "report"):
         try:
-            info = measure(name, 2, 1 if quick else 7)
+            steady = 1 if quick else {"sweep": 7, "report": 5}[name]
+            info = measure(name, 2, steady, max_pairs=3 * steady,
+                           progress=lambda text: print(f"  {text}", file=sys.stderr, flush=True))
         except RuntimeError as exc:
             rows.append((labels[name], f">= x{TARGET:g} serial", f"failed: {exc}", "NOT MET"))
             continue
