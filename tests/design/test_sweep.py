@@ -118,8 +118,10 @@ def test_chunked_process_pool_and_dask_equal_serial():
         par = sweep(wp, ws, executor=ex, chunk_size=16)
     np.testing.assert_allclose(par.rms, serial.rms, rtol=1e-13, atol=0)
     distributed = pytest.importorskip("distributed")
+    # the scheduler's HTTP server listens even without a dashboard, and dashboard_address=None means
+    # its default port 8787 (two clusters at once: 'Port 8787 is already in use'); ':0', a free one
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+                                  dashboard_address=":0") as cluster, distributed.Client(cluster) as client:
         dk = sweep(wp, ws, executor=client.get_executor(), chunk_size=20)
     np.testing.assert_allclose(dk.rms, serial.rms, rtol=1e-13, atol=0)
 

@@ -61,8 +61,10 @@ def test_pool_workers_run_one_blas_thread():
 @pytest.fixture(scope="module")
 def cluster():
     distributed = pytest.importorskip("distributed")
+    # the scheduler's HTTP server listens even without a dashboard, and dashboard_address=None means
+    # its default port 8787 (two clusters at once: 'Port 8787 is already in use'); ':0', a free one
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp",
-                                  host="127.0.0.1", dashboard_address=None) as c:
+                                  host="127.0.0.1", dashboard_address=":0") as c:
         yield c
 
 
