@@ -32,8 +32,8 @@ import re
 
 from ._errors import ParameterError
 
-__all__ = ["executor", "CallerRuns", "usable_cpus", "executor_workers", "one_blas_thread", "SCHEDULER_TIMEOUT_S",
-           "BLAS_THREAD_VARIABLES", "scheduler_address", "map_chunks", "in_other_processes"]
+__all__ = ["executor", "CallerRuns", "CHUNKS_AHEAD_MIN", "usable_cpus", "executor_workers", "one_blas_thread",
+           "SCHEDULER_TIMEOUT_S", "BLAS_THREAD_VARIABLES", "scheduler_address", "map_chunks", "in_other_processes"]
 
 #: How long to wait for a dask scheduler to answer. [s]
 SCHEDULER_TIMEOUT_S = 10.0
@@ -155,7 +155,9 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None, wa
     One task per chunk, submitted in order: the workers take the next
     chunk as they finish one, so a worker held up (e.g. by a chunk that
     needs a slower fallback, or by an import only it needs) takes fewer
-    chunks, and the tail is one chunk long. ``obj`` is pickled once; each
+    chunks, and the tail is one chunk long (with a :class:`CallerRuns`,
+    :meth:`~CallerRuns.submit_chunk`: a worker's next chunk is sent while
+    it runs one, until few are left). ``obj`` is pickled once; each
     worker process (each thread of a threaded worker) unpickles it once, at
     its first chunk, and keeps it for the rest, so that what ``obj`` caches on its first chunk (as the
     serial loop's object does) is computed once per worker, not per
@@ -205,7 +207,8 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None, wa
             getattr(obj, method)(warm)
         _keep((token, threading.get_ident()), obj)
     payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
-    futures = [executor.submit(_shared_call, token, payload, method, c) for c in chunks[len(out):]]
+    submit = executor.submit_chunk if isinstance(executor, CallerRuns) else executor.submit
+    futures = [submit(_shared_call, token, payload, method, c) for c in chunks[len(out):]]
     try:
         for i, fut in enumerate(futures, len(out)):
             out.append(fut.result())
@@ -344,6 +347,11 @@ def executor(workers: int | None = None, scheduler: str | None = None, timeout_s
         yield CallerRuns(pool, workers)
 
 
+#: :meth:`CallerRuns.submit_chunk`: a chunk may wait in the pool behind a running one while more
+#: than this many times ``workers`` tasks wait.
+CHUNKS_AHEAD_MIN = 2
+
+
 class CallerRuns:
     """``workers`` processes: this one and a pool of ``workers - 1``; this one runs tasks while it waits.
 
@@ -359,7 +367,9 @@ class CallerRuns:
     and a task that needs a library only this process has imported
     (python-control, for the controller designs) can be kept here; a
     worker that has nothing to do takes a task of :meth:`submit_idle` (an
-    import later tasks need), if one is left. The
+    import later tasks need), if one is left; the chunks of a batched
+    evaluation (:meth:`submit_chunk`) may also wait in the pool, one per
+    worker, behind the one it runs, while many are left. The
     tasks are the same functions of the same arguments wherever they run,
     so the numbers are the same.
 
@@ -391,6 +401,24 @@ class CallerRuns:
     def submit(self, fn, /, *args, **kwargs):
         """A task for the pool or for this process, whichever is free first."""
         task = _Task(self, fn, args, kwargs)
+        with self._lock:
+            self._queue.append(task)
+            self._feed()
+        return task
+
+    def submit_chunk(self, fn, /, *args, **kwargs):
+        """A task like :meth:`submit`'s, one of many of about the same length (the chunks of :func:`map_chunks`).
+
+        The pool may be given such a task while each of its workers has one
+        already, as long as more than :data:`CHUNKS_AHEAD_MIN` times
+        ``workers`` tasks wait: it waits there, sent, so that a worker
+        starts its next chunk as it ends one instead of waiting for this
+        process's threads to hand it over (they need the GIL, which this
+        process's own chunk holds; ~2 ms a chunk). Near the end (fewer
+        waiting) the pool gets one task per worker again, so that a task
+        this process could take is not left queued behind a running one.
+        """
+        task = _Task(self, fn, args, kwargs, chunk=True)
         with self._lock:
             self._queue.append(task)
             self._feed()
@@ -430,8 +458,13 @@ class CallerRuns:
         return future
 
     def _feed(self) -> None:
-        """Give the pool the next tasks while it has a worker without one (under the lock)."""
-        while self._in_pool < self.workers - 1 and self._queue:
+        """Give the pool the next tasks while it has a worker without one (under the lock); a chunk
+        also while each has one and many wait (:meth:`submit_chunk`)."""
+        slots = self.workers - 1
+        while self._queue:
+            if self._in_pool >= slots and not (self._queue[0]._chunk and self._in_pool < 2 * slots
+                                               and len(self._queue) > CHUNKS_AHEAD_MIN * self.workers):
+                return
             task = self._queue.popleft()
             future = self._to_pool(*task._call)
             if future is None:
@@ -476,8 +509,9 @@ class CallerRuns:
 class _Task:
     """A task of :class:`CallerRuns`: queued, in the pool (``_future``), or run here (``_here``)."""
 
-    def __init__(self, owner, fn, args, kwargs):
+    def __init__(self, owner, fn, args, kwargs, chunk=False):
         self._owner, self._call = owner, (fn, args, kwargs)
+        self._chunk = chunk             # one of many of about the same length (CallerRuns.submit_chunk)
         self._future = None             # the pool's future once the pool has the task
         self._here = None               # (value, exception) once run here
         self._cancelled = False

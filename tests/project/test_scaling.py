@@ -434,6 +434,35 @@ def test_caller_runs_cancels_a_queued_task():
         assert first.result()[1] == 0
 
 
+def _wait_then(event, x):
+    event.wait(10.0)
+    return x
+
+
+@pytest.mark.parametrize("n_tasks, chunks, in_pool", [
+    (10, True, 2),      # many chunks waiting: the worker's next one is sent while it runs one
+    (10, False, 1),     # other tasks: one per worker (this process may still take the rest)
+    (5, True, 1),       # few chunks (4 waiting, not more than 2 x 2): one per worker
+    (6, True, 2),       # 5 waiting after the first: one more goes ahead
+])
+def test_caller_runs_sends_a_chunk_ahead_only_while_many_wait(n_tasks, chunks, in_pool):
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    assert _executors.CHUNKS_AHEAD_MIN == 2          # the cases above count with it
+    release = threading.Event()
+    with ThreadPoolExecutor(max_workers=1) as pool:     # one pool worker (a thread here): workers = 2
+        ex = _executors.CallerRuns(pool, 2)
+        submit = ex.submit_chunk if chunks else ex.submit
+        tasks = [submit(_wait_then, release, i) for i in range(n_tasks)]
+        try:
+            assert ex._in_pool == in_pool               # the first blocks, so nothing came back yet
+        finally:
+            release.set()
+        assert [t.result() for t in tasks] == list(range(n_tasks))   # every result, in order
+        assert ex._in_pool <= in_pool
+
+
 def test_figures_drawn_only_on_executors_of_processes():
     from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
