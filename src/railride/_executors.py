@@ -157,7 +157,8 @@ def map_chunks(executor, obj, method: str, chunks, progress=None, sizes=None, wa
     needs a slower fallback, or by an import only it needs) takes fewer
     chunks, and the tail is one chunk long (with a :class:`CallerRuns`,
     :meth:`~CallerRuns.submit_chunk`: a worker's next chunk is sent while
-    it runs one, until few are left). ``obj`` is pickled once; each
+    it runs one, until few are left; a worker held up that long can leave
+    one more for the end). ``obj`` is pickled once; each
     worker process (each thread of a threaded worker) unpickles it once, at
     its first chunk, and keeps it for the rest, so that what ``obj`` caches on its first chunk (as the
     serial loop's object does) is computed once per worker, not per
@@ -410,13 +411,21 @@ class CallerRuns:
         """A task like :meth:`submit`'s, one of many of about the same length (the chunks of :func:`map_chunks`).
 
         The pool may be given such a task while each of its workers has one
-        already, as long as more than :data:`CHUNKS_AHEAD_MIN` times
+        already (up to ``workers - 1`` more in all, in the pool's shared
+        queue), as long as more than :data:`CHUNKS_AHEAD_MIN` times
         ``workers`` tasks wait: it waits there, sent, so that a worker
         starts its next chunk as it ends one instead of waiting for this
         process's threads to hand it over (they need the GIL, which this
         process's own chunk holds; ~2 ms a chunk). Near the end (fewer
         waiting) the pool gets one task per worker again, so that a task
-        this process could take is not left queued behind a running one.
+        this process could take is not left queued behind a running one;
+        only a worker held up for longer than this process takes for the
+        waiting tasks (e.g. by a chunk with a slow fallback) leaves its
+        queued chunk for the end, at most one chunk more in the tail.
+
+        Meant for chunks in flight on their own (:func:`map_chunks`): every
+        task waiting counts, so a chunk could also be sent ahead behind a
+        long task of :meth:`submit` in the pool.
         """
         task = _Task(self, fn, args, kwargs, chunk=True)
         with self._lock:

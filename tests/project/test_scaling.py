@@ -439,28 +439,56 @@ def _wait_then(event, x):
     return x
 
 
-@pytest.mark.parametrize("n_tasks, chunks, in_pool", [
-    (10, True, 2),      # many chunks waiting: the worker's next one is sent while it runs one
-    (10, False, 1),     # other tasks: one per worker (this process may still take the rest)
-    (5, True, 1),       # few chunks (4 waiting, not more than 2 x 2): one per worker
-    (6, True, 2),       # 5 waiting after the first: one more goes ahead
+@pytest.mark.parametrize("pool_workers, n_tasks, chunks, in_pool", [
+    (1, 10, True, 2),   # many chunks waiting: the worker's next one is sent while it runs one
+    (1, 10, False, 1),  # other tasks: one per worker (this process may still take the rest)
+    (1, 5, True, 1),    # few chunks (4 waiting, not more than 2 x 2 processes): one per worker
+    (1, 6, True, 2),    # 5 waiting after the first: one more goes ahead
+    (2, 20, True, 4),   # two pool workers: one ahead for each
+    (2, 9, True, 3),    # 7 waiting (more than 2 x 3) when the ninth comes: one goes ahead
+    (2, 8, True, 2),    # 6 waiting, not more: none
 ])
-def test_caller_runs_sends_a_chunk_ahead_only_while_many_wait(n_tasks, chunks, in_pool):
+def test_caller_runs_sends_a_chunk_ahead_only_while_many_wait(pool_workers, n_tasks, chunks, in_pool):
     import threading
     from concurrent.futures import ThreadPoolExecutor
 
     assert _executors.CHUNKS_AHEAD_MIN == 2          # the cases above count with it
     release = threading.Event()
-    with ThreadPoolExecutor(max_workers=1) as pool:     # one pool worker (a thread here): workers = 2
-        ex = _executors.CallerRuns(pool, 2)
+    with ThreadPoolExecutor(max_workers=pool_workers) as pool:     # the pool's workers: threads here
+        ex = _executors.CallerRuns(pool, pool_workers + 1)
         submit = ex.submit_chunk if chunks else ex.submit
         tasks = [submit(_wait_then, release, i) for i in range(n_tasks)]
         try:
-            assert ex._in_pool == in_pool               # the first blocks, so nothing came back yet
+            assert ex._in_pool == in_pool               # the first ones block, so nothing came back yet
         finally:
             release.set()
         assert [t.result() for t in tasks] == list(range(n_tasks))   # every result, in order
-        assert ex._in_pool <= in_pool
+
+
+@pytest.mark.parametrize("n_tasks, in_pool", [
+    (7, 2),     # the first ends with 5 waiting (more than 2 x 2): the next but one goes ahead too
+    (6, 1),     # the first ends with 4 waiting: the pool keeps the one it has
+])
+def test_caller_runs_refills_the_pool_ahead_only_while_many_wait(n_tasks, in_pool):
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    gates = [threading.Event() for _ in range(n_tasks)]
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        ex = _executors.CallerRuns(pool, 2)
+        tasks = [ex.submit_chunk(_wait_then, gates[i], i) for i in range(n_tasks)]
+        try:
+            assert ex._in_pool == 2 and tasks[1]._future is not None      # the first, and one ahead
+            refilled = threading.Event()                # runs after CallerRuns' own callback, in order
+            tasks[0]._future.add_done_callback(lambda _: refilled.set())
+            gates[0].set()                              # the first ends; its callback refills the pool
+            assert refilled.wait(10.0)
+            assert ex._in_pool == in_pool
+            assert (tasks[2]._future is not None) == (in_pool == 2)
+        finally:
+            for g in gates:
+                g.set()
+        assert [t.result() for t in tasks] == list(range(n_tasks))
 
 
 def test_figures_drawn_only_on_executors_of_processes():
