@@ -137,11 +137,12 @@ def verdict(info) -> str:
 def line(info) -> str:
     which = (f"{info['steady_pairs']} steady pairs of {info['pairs']}" if info["steady_pairs"]
              else f"{info['pairs']} pairs, none steady")
-    return (f"serial {info['serial_s']:.2f} s (median {info['serial_median_s']:.2f}, CPU {info['serial_cpu_s']:.2f} s), "
-            f"--workers {info['workers']} {info['parallel_s']:.2f} s (median {info['parallel_median_s']:.2f}, CPU "
+    # the verdict's figures to three decimals: at two, x1.595 (NOT MET) would print as x1.60
+    return (f"serial {info['serial_s']:.3f} s (median {info['serial_median_s']:.2f}, CPU {info['serial_cpu_s']:.2f} s), "
+            f"--workers {info['workers']} {info['parallel_s']:.3f} s (median {info['parallel_median_s']:.2f}, CPU "
             f"{info['parallel_self_cpu_s']:.2f} s main + {info['parallel_workers_cpu_s']:.2f} s workers): "
-            f"x{info['speedup']:.2f} fastest/fastest of {which}, x{info['median_pair_speedup']:.2f} median "
-            f"pair (x{info['all_pairs_speedup']:.2f} over all pairs; bound from the CPU times "
+            f"x{info['speedup']:.3f} fastest/fastest of {which}, x{info['median_pair_speedup']:.3f} median "
+            f"pair (x{info['all_pairs_speedup']:.3f} over all pairs; bound from the CPU times "
             f"x{info['cpu_estimate']:.2f}; host up to x{info['host_spread']:.2f} in a pair); "
             f"{'identical' if info['identical'] else 'DIFFERENT'} output")
 
