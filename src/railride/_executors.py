@@ -369,8 +369,8 @@ class CallerRuns:
     (python-control, for the controller designs) can be kept here; a
     worker that has nothing to do takes a task of :meth:`submit_idle` (an
     import later tasks need), if one is left; the chunks of a batched
-    evaluation (:meth:`submit_chunk`) may also wait in the pool, one per
-    worker, behind the one it runs, while many are left. The
+    evaluation (:meth:`submit_chunk`) may also wait in the pool, up to one
+    per worker, behind the ones they run, while many are left. The
     tasks are the same functions of the same arguments wherever they run,
     so the numbers are the same.
 
