@@ -104,3 +104,18 @@ def test_model_save_vehicle_roundtrip(capsys, tmp_path):
     assert rc == 0 and VehicleParameters.from_toml(out).c_1x == pytest.approx(12000.0)
     rc, o, _ = run(capsys, "modes", "--vehicle", str(out), "--json")
     assert rc == 0 and json.loads(o)["modes"]
+
+
+@pytest.mark.parametrize("argv, header", [
+    ([], "Modes of the 9-DOF half-vehicle"),
+    (["--bending", "9,20"], "Modes of the 11-DOF half-vehicle (9 DOFs of car body and bogies + 2 bending modes)"),
+    # a network's internal nodes were counted as bending modes
+    (["--network", "secondary_vertical=series(spring(k_2z), damper(c_2z))"],
+     "Modes of the 11-DOF half-vehicle (9 DOFs of car body and bogies + 2 internal network coordinates)"),
+    (["--bending", "9", "--network", "secondary_vertical=series(spring(k_2z), damper(c_2z))"],
+     "Modes of the 12-DOF half-vehicle (9 DOFs of car body and bogies + 1 bending mode + 2 internal network "
+     "coordinates)"),
+])
+def test_modes_header_counts_bending_modes_and_network_nodes_apart(capsys, argv, header):
+    rc, out, _ = run(capsys, "modes", *argv)
+    assert rc == 0 and out.splitlines()[0].startswith(header + " (formulation"), out.splitlines()[0]

@@ -112,6 +112,9 @@ CASES = [
     (["modes", "--bending", "9", "--mode-shapes", "{pipe.csv}"], "is a FIFO (named pipe); expected a regular file"),
     (["evaluate", "{pipe.csv}"], "pipe.csv: is a FIFO (named pipe); expected a regular file"),
     (["audit", "--bending", "9"], "--bending: the printed Eqs. (2)-(10) have no car-body bending"),
+    # reproduce ran the rigid parameter set and dropped --bending (its provenance named the body)
+    (["reproduce", "--bending", "9"], "--bending: the printed Eqs. (2)-(10) have no car-body bending"),
+    (["reproduce", "--parameter-set", "cited-source", "--bending", "9"], "--bending: the printed Eqs."),
     (["report", "{pipe.csv}", "--out", "{dir}/r.pdf"], "is a FIFO"),
     (["report", "{deep.toml}", "--out", "{dir}/r.pdf"], "nested too deeply"),
     (["report", "{title.toml}", "--out", "{dir}/r.pdf"], "bytes; at most 1048576 bytes are accepted"),

@@ -63,6 +63,20 @@ def test_ride_pade_reports_error(capsys):
     assert rc == 0 and abs(json.loads(out)["pade_relative_error"]) < 0.01
 
 
+def test_ride_speeds_pade_reports_the_error_at_each_speed(capsys):
+    # --speeds with --method pade used to print no error (20 % at 40 km/h with order 6)
+    rc, out, _ = run(capsys, "ride", "--track", "erri-low", "--speeds", "40,300", "--output", "theta_c_ddot",
+                     "--method", "pade", "--json")
+    assert rc == 0
+    d = json.loads(out)
+    assert d["pade_relative_error"][0] > 0.1 > abs(d["pade_relative_error"][1])
+    for v, rms, err in zip(d["speed_kmh"], d["rms"], d["pade_relative_error"]):
+        exact = track_response_rms(HalfVehicle(), "theta_c_ddot", "erri-low", v, method="covariance")
+        assert rms / (1 + err) == pytest.approx(exact, rel=1e-9)       # the error is against the exact RMS
+    rc, out, _ = run(capsys, "ride", "--track", "erri-low", "--speeds", "40,300", "--output", "theta_c_ddot")
+    assert rc == 0 and "Pade" not in out and "pade_relative_error" not in out
+
+
 @pytest.mark.parametrize("argv, match", [
     (["--track", "erri-low", "--speed", "0", "--output", "theta_c_ddot"], "--speed: expected a finite speed > 0"),
     (["--track", "erri-low", "--speed", "-5", "--output", "theta_c_ddot"], "--speed: expected a finite speed > 0"),
@@ -108,6 +122,13 @@ def test_psd_designs_and_speeds(capsys, tmp_path):
     rc, out, _ = run(capsys, "psd", "--track", "fra-4", "--speeds", "80,160", "--output", "z_rear_ddot",
                      "--points", "50", "--json")
     assert rc == 0 and [c["speed_kmh"] for c in json.loads(out)["curves"]] == [80.0, 160.0]
+    # one design of --compare (or of changed weights) at several speeds keeps its name beside each speed
+    rc, out, _ = run(capsys, "psd", "--track", "erri-low", "--speeds", "40,80", "--output", "theta_c_ddot",
+                     "--compare", "primary=0", "--points", "50", "--json")
+    assert rc == 0 and [c["label"] for c in json.loads(out)["curves"]] == ["primary=0, 40 km/h", "primary=0, 80 km/h"]
+    rc, out, _ = run(capsys, "psd", "--track", "erri-low", "--speeds", "40,80", "--output", "theta_c_ddot",
+                     "--points", "50", "--json")
+    assert rc == 0 and [c["label"] for c in json.loads(out)["curves"]] == ["40 km/h", "80 km/h"]
     rc, _, err = run(capsys, "psd", "--track", "erri-low", "--speed", "1", "--output", "z_c",
                      "--compare", "tertiary=2")
     assert rc == 2 and "--compare" in err

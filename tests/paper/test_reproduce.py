@@ -112,3 +112,12 @@ def test_cli_reproduce_figures(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert rc == 0 and len(d["figures_written"]) == 10
     assert all((tmp_path / p.split("/")[-1]).stat().st_size > 1000 for p in d["figures_written"])
+
+
+def test_reproduce_refuses_a_flexible_car_body():
+    # the paper's experiment is of its rigid car body, as the audit's (which refuses one too)
+    from railride._errors import ParameterError
+    from railride.vehicle.car_body import CarBody
+
+    with pytest.raises(ParameterError, match=r"car_body: the printed Eqs\. \(2\)-\(10\) have no car-body bending"):
+        reproduce(VehicleParameters().replace(car_body=CarBody([9.0])), time_domain=False)

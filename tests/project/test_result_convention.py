@@ -70,7 +70,7 @@ TO_DICT_FORM = {
                    "tail_fraction": "a numerical diagnostic of the integration engine",
                    "pade_relative_error": "present only for method 'pade'"},
     "SpeedSweep": {"ride_index": "under the index's honest name only where Eq. (1) applies",
-                   "label": "a plot legend"},
+                   "label": "a plot legend", "pade_relative_error": "present only for method 'pade'"},
     "SweepResult": {"ride_index": "under the index's honest name only where Eq. (1) applies"},
     "OptimizationResult": {"grid": "the grid check is summarized in grid_check",
                            "ride_index": "under the index's honest name only where Eq. (1) applies"},

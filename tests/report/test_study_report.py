@@ -90,3 +90,26 @@ def test_report_steps_is_the_number_of_progress_calls(tmp_path):
     total, calls = _count_progress(rr.Study.quick(), ["modes", "reproduction"], tmp_path)
     assert total == len(calls) == 6, calls
     assert "paper" in calls
+
+
+@pytest.mark.parametrize("sections, message", [
+    (["reproduction"], "section 'reproduction' has no content in this study (the paper is reproduced for its "
+                       "Table 2 vehicle only, or with reproduce_paper = true)"),
+    (["comfort", "flexibility"], "section 'flexibility' has no content in this study (no design has a flexible "
+                                 "car body)"),
+])
+def test_a_section_without_content_is_refused_before_any_work(tmp_path, sections, message):
+    # such a section used to be left out silently: a title page only, "sections []"
+    from railride._errors import ParameterError
+    from railride.study.spec import Study
+    from railride.vehicle.parameters import VehicleParameters
+
+    study = Study.quick(VehicleParameters(m_c=30000.0), vehicle_source="a lighter body")   # not Table 2
+    out = tmp_path / "r.pdf"
+    with pytest.raises(ParameterError) as exc:
+        build_study_report(study, out, sections=sections)
+    assert message in str(exc.value) and list(tmp_path.iterdir()) == []
+    from railride.report.study_report import report_steps
+
+    with pytest.raises(ParameterError, match="section 'reproduction' has no content"):
+        report_steps(study, ["reproduction"])

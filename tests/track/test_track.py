@@ -249,3 +249,29 @@ def test_table_units_contradicting_header(tmp_path):
         TrackSpectrum.from_csv(p, wavenumber_unit="1/m")
     with pytest.raises(TrackError, match="cannot read"):
         TrackSpectrum.from_csv(tmp_path / "missing.csv")
+
+
+def test_csv_table_takes_the_cut_off_wavelengths(tmp_path):
+    # --max-wavelength used to be dropped for a table: now its band is narrowed, as a named
+    # spectrum's is. A table of erri-low (0.05-1000 m) cut at 50 m equals erri-low cut at 50 m.
+    ref = track_spectrum("erri-low")
+    om = np.geomspace(2 * np.pi / 1000, 2 * np.pi / 0.05, 400)
+    lines = ["wavenumber [rad/m],psd [m^2/(rad/m)]"] + [f"{a:.17g},{b:.17g}" for a, b in zip(om, ref.spatial_psd(om))]
+    path = _write(tmp_path, "\n".join(lines))
+    cut = load_track(str(path), max_wavelength_m=50.0)
+    named = load_track("erri-low", max_wavelength_m=50.0)
+    assert cut.min_wavenumber == named.min_wavenumber == 2 * np.pi / 50.0
+    assert cut.max_wavenumber == om[-1]                     # the table's own upper limit stays
+    # at the table's own rows (no interpolation between them): zero below the cut, the table above
+    below, above = om[om < 2 * np.pi / 50.0][-2:], om[om > 2 * np.pi / 50.0][[0, 100, -1]]
+    assert cut.spatial_psd(below).tolist() == [0.0, 0.0]
+    np.testing.assert_allclose(cut.spatial_psd(above), named.spatial_psd(above), rtol=1e-12)
+    # a short cut-off narrows the top; inf and one beyond the table change nothing
+    assert load_track(str(path), min_wavelength_m=1.0).max_wavenumber == 2 * np.pi
+    for lam in (np.inf, 5000.0):
+        assert load_track(str(path), max_wavelength_m=lam).min_wavenumber == om[0]
+    with pytest.raises(TrackError, match=r"max_wavelength_m: track table 't\.csv' covers wavelengths "
+                                         r"0\.05-1000 m; expected a cut-off that leaves a band of it, got 0\.01 m"):
+        load_track(str(path), max_wavelength_m=0.01)
+    with pytest.raises(TrackError, match=r"max_wavelength_m: expected a wavelength > 0 m \(or inf\), got -3"):
+        load_track(str(path), max_wavelength_m=-3)

@@ -777,6 +777,10 @@ class SpeedSweep:
     output, track, method, unit : str
     weighting : str or None
     label : str
+    pade_relative_error : numpy.ndarray or None
+        For ``method="pade"``: at each speed, the RMS over the exact
+        (covariance) RMS minus 1, as :attr:`RideMetric.pade_relative_error`;
+        else None. [-]
     """
 
     speed_kmh: np.ndarray
@@ -788,6 +792,7 @@ class SpeedSweep:
     weighting: str | None
     unit: str = ""
     label: str = ""
+    pade_relative_error: np.ndarray | None = None
 
     def plot(self, ax=None, quantity: str = "rms"):
         """Plot ``rms`` or ``ride_index`` against speed; returns the line.
@@ -824,6 +829,8 @@ class SpeedSweep:
         elif "iso2631_comfort" in comfort_indices(1.0, self.output, self.weighting, self.unit):
             d["iso2631_comfort"] = [comfort_indices(float(r), self.output, self.weighting, self.unit)
                                     ["iso2631_comfort"] for r in np.asarray(self.rms)]
+        if self.pade_relative_error is not None:
+            d["pade_relative_error"] = self.pade_relative_error
         d.update({"output": self.output, "track": self.track, "method": self.method,
                   "weighting": self.weighting, "unit": self.unit})
         return plain(d)
@@ -841,6 +848,10 @@ class SpeedSweep:
 def speed_sweep(system, output, track, speeds_kmh, params=None, weighting=None,
                 method: str = "frequency", label: str = "", progress=None, **kw) -> SpeedSweep:
     """:func:`ride_metric` at each of several speeds.
+
+    For ``method="pade"`` the exact (covariance) result is computed at each
+    speed too, and the relative error of the approximation reported in
+    ``pade_relative_error``, as :func:`ride_metric` does.
 
     Parameters
     ----------
@@ -869,11 +880,15 @@ def speed_sweep(system, output, track, speeds_kmh, params=None, weighting=None,
     spec = load_track(track)
     plant = _Plant(system, output, params)
     wt = _resolve_weighting(weighting)
-    rms = []
+    rms, err = [], []
     for s in speeds:
         rms.append(math.sqrt(_variance(plant, spec, s, wt, method, **kw).variance))
+        if method == "pade":
+            exact = math.sqrt(_covariance_variance(plant, spec, s, wt))
+            err.append(rms[-1] / exact - 1.0 if exact > 0 else 0.0)
         if progress is not None:
             progress()
     rms = np.array(rms)
     return SpeedSweep(speeds, rms, ride_index(rms), output, spec.name, method,
-                      wt.label if wt is not None else None, _weighted_unit(plant.unit, wt), label)
+                      wt.label if wt is not None else None, _weighted_unit(plant.unit, wt), label,
+                      np.array(err) if method == "pade" else None)

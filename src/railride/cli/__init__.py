@@ -161,14 +161,27 @@ def _filter_numerical_warnings() -> None:
     overflow and invalid-value warnings, scipy's ``LinAlgWarning``, numpy's
     ``ComplexWarning``) and the ``UserWarning`` warnings raised inside scipy,
     python-control and cvxpy never reach the terminal as extra lines: the
-    library checks its results instead. Every other warning (railride's
-    own, matplotlib's, deprecations) is printed as Python prints it. Call
-    inside :func:`warnings.catch_warnings`.
+    library checks its results instead. Every other ``UserWarning``
+    (railride's own, matplotlib's) is printed as one line, ``railride
+    COMMAND: warning: MESSAGE``, once (:func:`._common.warning_line`); other
+    warnings (deprecations) as Python prints them. Call inside
+    :func:`warnings.catch_warnings`.
     """
     import warnings
 
     warnings.simplefilter("ignore", RuntimeWarning)
     warnings.filterwarnings("ignore", category=UserWarning, module=_NUMERICAL_PACKAGES)
+    shown = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, UserWarning):
+            from ._common import current_command, warning_line
+
+            warning_line(current_command(), message)
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
 
 
 def main(argv=None) -> int:

@@ -108,8 +108,9 @@ class _ArgumentError(argparse.ArgumentTypeError, ValueError):
 def parse_float(text: str) -> float:
     """argparse type: any text ``float()`` accepts.
 
-    ``"inf"`` and ``"nan"`` are accepted too; each option that needs a
-    finite value checks it where it is used.
+    Only finite numbers: ``"inf"`` and ``"nan"`` are refused here (an
+    option that takes an infinite value has its own type, e.g.
+    :func:`parse_wavelength`).
 
     Parameters
     ----------
@@ -132,6 +133,13 @@ def parse_float(text: str) -> float:
     if not math.isfinite(value):
         raise _ArgumentError(f"expected a finite number, got {shorten(text)}")
     return value
+
+
+def parse_wavelength(text: str) -> float:
+    """argparse type: a wavelength [m], a finite number or ``inf`` (no cut-off); its sign is checked where used."""
+    if str(text).strip().lower() in ("inf", "+inf", "infinity", "+infinity"):
+        return math.inf
+    return parse_float(text)
 
 
 def parse_weighting(text: str):
@@ -232,6 +240,15 @@ def parameter_set_from_args(args) -> str | None:
     return name or DEFAULT_PARAMETER_SET
 
 
+def car_body_flag(args) -> str:
+    """The option that gave the vehicle its car body, as the user wrote it (for a refusal)."""
+    if getattr(args, "bending", None) is not None:
+        return "--bending"
+    if getattr(args, "mode_shapes", None) is not None:
+        return "--mode-shapes"
+    return f"--vehicle {getattr(args, 'vehicle', None)!r} [car_body]"
+
+
 def vehicle_from_args(args) -> VehicleParameters:
     """The vehicle of ``--vehicle`` or ``--parameter-set`` (default Table 2) with the bending flags and weights."""
     return base_vehicle_from_args(args).scaled(**weights_from_args(args))
@@ -249,11 +266,23 @@ def base_vehicle_from_args(args) -> VehicleParameters:
                                      VehicleParameters.from_parameter_set(name), args)
         params = _apply_network_args(params, args)
     for w in caught:
-        text = f"railride {getattr(args, 'command', '') or ''}: warning: {w.message}".replace("  ", " ")
-        if issubclass(w.category, UserWarning) and text not in _WARNED:
-            _WARNED.add(text)
-            print(text, file=sys.stderr)
+        if issubclass(w.category, UserWarning):
+            warning_line(getattr(args, "command", "") or "", w.message)
     return params
+
+
+def warning_line(command: str, message) -> None:
+    """Print ``railride COMMAND: warning: MESSAGE`` on stderr, once per run (the same text is not repeated).
+
+    The console script prints every ``UserWarning`` it does not silence this
+    way (:func:`railride.cli.main`); the vehicle's own checks, caught where
+    the vehicle is built, too, so that a check met again later (the model
+    validates its car body once more) is not printed twice.
+    """
+    text = f"railride {command}: warning: {message}".replace("  ", " ")
+    if text not in _WARNED:
+        _WARNED.add(text)
+        print(text, file=sys.stderr)
 
 
 #: Warning lines already printed (provenance builds the vehicle a second time).
@@ -449,6 +478,11 @@ def set_current_args(args) -> None:
     _CURRENT_ARGS = args
 
 
+def current_command() -> str:
+    """The running command's name (``""`` outside one)."""
+    return getattr(_CURRENT_ARGS, "command", "") or ""
+
+
 def json_text(obj) -> str:
     """The JSON text of ``obj`` as :func:`emit_json` writes it (strict: no NaN or infinity)."""
     return json.dumps(to_jsonable(obj), allow_nan=False)
@@ -576,8 +610,9 @@ def add_track_options(p, speeds: bool = True) -> None:
     if speeds:
         p.add_argument("--speeds", metavar="LO:HI:N|KMH,KMH,...", type=parse_speeds,
                        help="several speeds [km/h]: LO:HI:N or a comma list")
-    p.add_argument("--max-wavelength", type=parse_float, metavar="M", dest="max_wavelength_m",
-                   help="long-wavelength cut-off of the spectrum [m] (FRA default 100 m)")
+    p.add_argument("--max-wavelength", type=parse_wavelength, metavar="M", dest="max_wavelength_m",
+                   help="long-wavelength cut-off of the spectrum [m] (FRA default 100 m; inf: none, for ERRI "
+                        "and tables); of a CSV table, its band narrowed to it")
     p.add_argument("--wavenumber-unit", choices=("rad/m", "1/m"), help="unit of a CSV table's column 1")
     p.add_argument("--psd-unit", metavar="UNIT", help="unit of a CSV table's column 2, e.g. 'm^2/(rad/m)'")
 

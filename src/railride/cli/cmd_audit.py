@@ -1,6 +1,6 @@
 """``railride audit``: the printed equations against the energy formulation."""
 
-from ._common import add_json_option, add_vehicle_options, emit_json, vehicle_from_args
+from ._common import add_json_option, add_vehicle_options, car_body_flag, emit_json, vehicle_from_args
 
 
 def register(sub):
@@ -21,10 +21,7 @@ def run(args):
 
     params = vehicle_from_args(args)
     if params.car_body is not None:        # name what the user gave, not a formulation they never set
-        flag = ("--bending" if getattr(args, "bending", None) is not None else
-                "--mode-shapes" if getattr(args, "mode_shapes", None) is not None else
-                f"--vehicle {getattr(args, 'vehicle', None)!r} [car_body]")
-        raise ParameterError(f"{flag}: {RIGID_ONLY}; expected a rigid vehicle")
+        raise ParameterError(f"{car_body_flag(args)}: {RIGID_ONLY}; expected a rigid vehicle")
     a = audit(params)
     if args.json:
         emit_json(a.to_dict())

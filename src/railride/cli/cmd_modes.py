@@ -23,8 +23,13 @@ def run(args):
     if args.json:
         emit_json(ma.to_dict())
         return 0
-    n, nb = len(model.dofs), len(model.dofs) - 9
-    dof = f"{n}-DOF half-vehicle (9 DOFs of car body and bogies + {nb} bending mode{'s' * (nb != 1)})" if nb else \
+    n = len(model.dofs)
+    body = model.params.car_body
+    nb = body.n_modes if body is not None else 0            # bending modes
+    ni = len(model.internal_coordinates)                     # the element networks' internal nodes
+    parts = [f"{nb} bending mode{'s' * (nb != 1)}"] * bool(nb) + \
+        [f"{ni} internal network coordinate{'s' * (ni != 1)}"] * bool(ni)
+    dof = f"{n}-DOF half-vehicle (9 DOFs of car body and bogies + {' + '.join(parts)})" if parts else \
         "9-DOF half-vehicle"
     print(f"Modes of the {dof} (formulation {ma.formulation!r})")
     print(ma.table())

@@ -36,11 +36,12 @@ def run(args):
     track, speeds = track_and_speeds_from_args(args)
     designs = designs_from_args(args)
     results = []
+    # the vehicle as given (no --compare, no weight changed) is labelled by speed alone; any other
+    # design keeps its name beside the speed (a single --compare design too)
+    as_given = not getattr(args, "compare", None) and designs[0][0] == "weights 1"
     for label, model in designs:
         for v in speeds:
-            lab = label if len(speeds) == 1 else f"{label}, {v:g} km/h"
-            if len(designs) == 1 and len(speeds) > 1:
-                lab = f"{v:g} km/h"
+            lab = label if len(speeds) == 1 else f"{v:g} km/h" if as_given else f"{label}, {v:g} km/h"
             results.append(output_psd(model, args.output, track, v, f, weighting=args.weighting, label=lab))
     if args.out:
         import matplotlib.pyplot as plt

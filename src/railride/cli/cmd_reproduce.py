@@ -1,8 +1,8 @@
 """``railride reproduce``: Tables 4 and 5 of the paper, model beside paper."""
 
 from ._choices import WHEEL_INPUTS
-from ._common import (Progress, add_json_option, add_vehicle_options, emit_json, parse_float, parameter_set_from_args,
-                      vehicle_from_args)
+from ._common import (Progress, add_json_option, add_vehicle_options, car_body_flag, emit_json, parse_float,
+                      parameter_set_from_args, vehicle_from_args)
 
 
 def register(sub):
@@ -38,7 +38,13 @@ def run(args):
 
         raise ParameterError("--network: 'railride reproduce' reproduces the paper's spring-damper vehicle; expected "
                              "no --network (bode, ride, psd, simulate take networks)")
-    params = vehicle_from_args(args) if name is None else None
+    vehicle = vehicle_from_args(args)          # with --bending / --mode-shapes, also on a parameter set
+    if vehicle.car_body is not None:            # name what the user gave
+        from .._errors import ParameterError
+        from ..paper.equation_audit import RIGID_ONLY
+
+        raise ParameterError(f"{car_body_flag(args)}: {RIGID_ONLY}; expected a rigid vehicle")
+    params = vehicle if name is None else None
 
     from ._common import atomic_outputs
 

@@ -118,6 +118,9 @@ def run(args):
         print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}")
         for s, r in zip(sweep.speed_kmh, sweep.rms):
             print(f"{s:12.1f}  {r:24.6g}")
+    if sweep.pade_relative_error is not None:
+        errs = ", ".join(f"{v:g} km/h {e:+.3e}" for v, e in zip(sweep.speed_kmh, sweep.pade_relative_error))
+        print(f"  Pade order {args.pade_order}: relative error against the exact covariance method: {errs}")
     if args.out:
         print(f"plot: {args.out}")
     return 0

@@ -29,7 +29,7 @@ from .._errors import ParameterError
 from .._results import plain
 from .._lti import sine_steady_state
 from .._validate import describe, instance_of, real_number
-from .equation_audit import PAPER_VALUES
+from .equation_audit import PAPER_VALUES, RIGID_ONLY
 from ..comfort.indices import ride_index
 from ..vehicle.model import HalfVehicle
 from ..vehicle.parameters import DEFAULT_PARAMETER_SET, PARAMETER_SET_SOURCES, VehicleParameters
@@ -324,7 +324,9 @@ def reproduce(params: VehicleParameters | None = None, formulation: str = "lagra
     Raises
     ------
     ParameterError
-        If both ``params`` and ``parameter_set`` are given, or the set is unknown.
+        If both ``params`` and ``parameter_set`` are given, the set is
+        unknown, or ``params`` has a ``car_body`` (the paper's experiment is
+        of its rigid car body, as :func:`~railride.paper.equation_audit.audit`).
     """
     if params is not None and parameter_set is not None:
         raise ParameterError(f"parameter_set: give either params or a parameter set, not both "
@@ -332,6 +334,9 @@ def reproduce(params: VehicleParameters | None = None, formulation: str = "lagra
     if params is None:
         parameter_set = DEFAULT_PARAMETER_SET if parameter_set is None else parameter_set
         params = VehicleParameters.from_parameter_set(parameter_set)
+    instance_of("params", params, VehicleParameters)
+    if params.car_body is not None:
+        raise ParameterError(f"car_body: {RIGID_ONLY}; expected a vehicle without a car body (rigid)")
     tick = progress or (lambda *a, **k: None)
     kw = dict(formulation=formulation, frequency_hz=frequency_hz, amplitude=amplitude, wheel=wheel,
               duration_s=duration_s, fs_hz=fs_hz)

@@ -674,6 +674,25 @@ def _check_sections(sections):
                                  f"sections: expected at least one of {', '.join(STUDY_SECTIONS)}")
 
 
+def _check_sections_have_content(study, sections) -> None:
+    """Refuse a section asked for that this study gives no content (it would be left out silently)."""
+    from .._errors import ParameterError
+
+    if sections is None:
+        return
+    why = {"optimization": None if study.optimization is not None else "the study has no [optimization]",
+           "flexibility": None if any(p.car_body is not None for p in study.design_parameters().values())
+           else "no design has a flexible car body",
+           "active": None if study.active is not None and study.active.layouts and study.active.controllers
+           else "the study has no [active] layouts and controllers",
+           "reproduction": None if study.includes_reproduction
+           else "the paper is reproduced for its Table 2 vehicle only, or with reproduce_paper = true"}
+    empty = [x for x in sections if why.get(x)]
+    if empty:
+        raise ParameterError(f"sections: section {empty[0]!r} has no content in this study ({why[empty[0]]}); "
+                             f"expected sections among those it has, or none given for all of them")
+
+
 def report_steps(study, sections=None) -> int:
     """How many times :func:`build_study_report` calls its ``progress`` (a progress bar's total).
 
@@ -695,6 +714,7 @@ def report_steps(study, sections=None) -> int:
 
     instance_of("study", study, (Study, StudyResult), "a Study (load_study) or a StudyResult (evaluate_study)")
     _check_sections(sections)
+    _check_sections_have_content(study.study if isinstance(study, StudyResult) else study, sections)
     if isinstance(study, StudyResult):
         r = study
         return len(_chosen(sections, r.optimization is not None, bool(r.flexibility), bool(r.active),
@@ -808,6 +828,7 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
         if Path(source_dir).exists() and not Path(source_dir).is_dir():
             raise ParameterError(f"source_dir: {str(source_dir)!r} exists and is not a directory")
     _check_sections(sections)
+    _check_sections_have_content(study.study if isinstance(study, StudyResult) else study, sections)
     out_path = Path(out_path)
     parent = out_path.parent if str(out_path.parent) else Path(".")
     if not parent.is_dir():

@@ -563,6 +563,27 @@ def track_spectrum(name: str, max_wavelength_m: float | None = None,
                          description=d["description"], source=d["source"])
 
 
+def _table_band(table: TrackSpectrum, max_wavelength_m, min_wavelength_m) -> TrackSpectrum:
+    """``table`` with its band narrowed to the cut-off wavelengths given (None: the table's own limit)."""
+    if max_wavelength_m is None and min_wavelength_m is None:
+        return table
+    lo, hi = table.min_wavenumber, table.max_wavenumber
+    if max_wavelength_m is not None:
+        lam = _check_wavelength("max_wavelength_m", max_wavelength_m)
+        lo = max(lo, 0.0 if math.isinf(lam) else 2 * math.pi / lam)
+    if min_wavelength_m is not None:
+        lam = _check_wavelength("min_wavelength_m", min_wavelength_m)
+        hi = min(hi, 2 * math.pi / lam)
+    if not lo < hi:
+        given = {k: v for k, v in (("max_wavelength_m", max_wavelength_m), ("min_wavelength_m", min_wavelength_m))
+                 if v is not None}
+        raise TrackError(f"{', '.join(given)}: track table {table.name!r} covers wavelengths "
+                         f"{2 * math.pi / table.max_wavenumber:g}-{2 * math.pi / table.min_wavenumber:g} m; "
+                         f"expected a cut-off that leaves a band of it, got "
+                         f"{', '.join(f'{v!r} m' for v in given.values())}")
+    return replace(table, min_wavenumber=lo, max_wavenumber=hi)
+
+
 def _check_wavelength(field_name, value) -> float:
     try:
         v = float(value)
@@ -585,9 +606,17 @@ def load_track(spec, max_wavelength_m: float | None = None, min_wavelength_m: fl
         A name of :data:`TRACK_SPECTRA`, or a path to a CSV table (see
         :meth:`TrackSpectrum.from_csv`).
     max_wavelength_m, min_wavelength_m : float, optional
-        Cut-offs for named spectra (see :func:`track_spectrum`). [m]
+        Cut-offs (see :func:`track_spectrum`): of a named spectrum, or the
+        band of a CSV table narrowed to them (the table is zero outside its
+        rows already; a cut-off outside them changes nothing). [m]
     wavenumber_unit, psd_unit : str, optional
         Units of a CSV table when its header does not declare them.
+
+    Raises
+    ------
+    TrackError
+        For an unknown name, a bad table, a cut-off that is not a
+        wavelength > 0 m, or cut-offs that leave no band.
     """
     if isinstance(spec, TrackSpectrum):
         return spec
@@ -600,7 +629,8 @@ def load_track(spec, max_wavelength_m: float | None = None, min_wavelength_m: fl
     if isinstance(spec, (str, os.PathLike)):
         path_like("track", spec, TrackError)
     if isinstance(spec, (str, os.PathLike)) and (str(spec).lower().endswith(".csv") or Path(spec).is_file()):
-        return TrackSpectrum.from_csv(spec, wavenumber_unit=wavenumber_unit, psd_unit=psd_unit)
+        table = TrackSpectrum.from_csv(spec, wavenumber_unit=wavenumber_unit, psd_unit=psd_unit)
+        return _table_band(table, max_wavelength_m, min_wavelength_m)
     raise TrackError(f"track {shorten(spec, 60) if isinstance(spec, str) else describe(spec)}: unknown; expected one of "
                      f"{', '.join(TRACK_SPECTRA)} or a CSV table")
 
