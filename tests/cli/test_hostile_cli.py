@@ -115,6 +115,13 @@ CASES = [
     # reproduce ran the rigid parameter set and dropped --bending (its provenance named the body)
     (["reproduce", "--bending", "9"], "--bending: the printed Eqs. (2)-(10) have no car-body bending"),
     (["reproduce", "--parameter-set", "cited-source", "--bending", "9"], "--bending: the printed Eqs."),
+    # a speed of --speeds named as --speeds; a zero and a negative sine frequency / amplitude refused alike
+    (["ride", "--track", "erri-low", "--speeds", "40:5000:3", "--output", "theta_c_ddot"],
+     "--speeds: 2520 km/h; expected speeds > 0 and <= 1000 km/h"),
+    (["simulate", "--csv", "{dir}/s.csv", "--frequency", "-1"], "--frequency: expected a finite number > 0 Hz"),
+    (["simulate", "--csv", "{dir}/s.csv", "--frequency", "0"], "--frequency: expected a finite number > 0 Hz"),
+    (["reproduce", "--amplitude", "-1"], "--amplitude: expected a finite number > 0 m, got -1.0"),
+    (["reproduce", "--amplitude", "0"], "--amplitude: expected a finite number > 0 m, got 0.0"),
     (["report", "{pipe.csv}", "--out", "{dir}/r.pdf"], "is a FIFO"),
     (["report", "{deep.toml}", "--out", "{dir}/r.pdf"], "nested too deeply"),
     (["report", "{title.toml}", "--out", "{dir}/r.pdf"], "bytes; at most 1048576 bytes are accepted"),

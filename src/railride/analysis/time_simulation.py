@@ -237,9 +237,9 @@ def check_sampling(fs_hz: float, frequency_hz: float) -> None:
     fs_hz : float
         Sampling rate. [Hz]
     frequency_hz : float
-        Highest input frequency. [Hz]
+        The sine input's frequency, > 0 (as :func:`sine_input` takes it). [Hz]
     """
-    frequency_hz = real_number("frequency_hz", frequency_hz, "Hz", minimum=0)
+    frequency_hz = real_number("frequency_hz", frequency_hz, "Hz", minimum=0, strict=True)
     fs_hz = real_number("fs_hz", fs_hz, "Hz", minimum=0, strict=True)
     need = MIN_SAMPLES_PER_PERIOD * frequency_hz
     if not fs_hz >= need:

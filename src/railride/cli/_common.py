@@ -682,7 +682,13 @@ def speeds_from_args(args, required: bool = True):
     if args.speed is not None and sp is not None:
         raise ParameterError("--speed, --speeds: expected one of them, got both")
     if sp is not None:
-        return list(parse_range(sp, "--speeds"))
+        from ..track.spectra import MAX_SPEED_KMH
+
+        values = list(parse_range(sp, "--speeds"))
+        bad = [v for v in values if not 0.0 < v <= MAX_SPEED_KMH]      # named here, not as --speed
+        if bad:
+            raise TrackError(f"--speeds: {bad[0]:g} km/h; expected speeds > 0 and <= {MAX_SPEED_KMH:g} km/h")
+        return values
     if args.speed is None:
         if required:
             raise TrackError("--speed: expected a speed > 0 km/h (or --speeds LO:HI:N)")

@@ -121,7 +121,7 @@ def sine_design(params: VehicleParameters, primary: float, secondary: float, for
     if not isinstance(wheel, str) or wheel not in HalfVehicle.inputs:
         raise ParameterError(f"wheel: expected one of {', '.join(HalfVehicle.inputs)}, got {describe(wheel)}")
     frequency_hz = real_number("frequency_hz", frequency_hz, "Hz", minimum=0, strict=True)
-    amplitude = real_number("amplitude", amplitude, "m", minimum=0)
+    amplitude = real_number("amplitude", amplitude, "m", minimum=0, strict=True)   # as sine_input takes it
     model = HalfVehicle(params.scaled(primary=primary, secondary=secondary), formulation)
     fr = model.frequency_response([frequency_hz], [wheel], list(ACCELERATION_OUTPUTS))
     amp = {o: float(sine_steady_state(fr(o, wheel)[0], amplitude)[0]) for o in ACCELERATION_OUTPUTS}
