@@ -49,6 +49,10 @@ def test_a_mode_shape_note_is_printed_once(capsys, recwarn, tmp_path):
     assert len(lines) == 1 and lines[0].startswith(f"railride modes: warning: --mode-shapes '{table}': mode column 1 "
                                                    f"looks unnormalised"), err
     assert not [w for w in recwarn if issubclass(w.category, UserWarning)]      # none left to Python's printing
+    # a second run in the same process prints its own warning again (once)
+    assert main(["modes", "--mode-shapes", str(table), "--bending", "9", "--json"]) == 0
+    _, err = capsys.readouterr()
+    assert len(err.splitlines()) == 1 and "looks unnormalised" in err, err
 
 
 def test_the_filter_ends_with_the_command(monkeypatch, recwarn, capsys):

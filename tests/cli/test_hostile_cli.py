@@ -49,6 +49,7 @@ def files(tmp_path):
     put("speeds.toml", b"[case]\nspeeds_kmh = [" + b"100.0, " * 200_000 + b"]\n")
     put("flex.toml", "m_c = 40000.0\n[car_body]\nbending_frequencies = [9.0]\n")
     put("flexrep.toml", '[vehicle]\nfile = "flex.toml"\n[report]\nreproduce_paper = true\n')
+    put("netveh.toml", '[networks]\nsecondary_vertical = "series(spring(k_2z), damper(c_2z))"\n')
     put("typo.toml", "[[design]]\nname = 'a'\nweights = { c_2 = 0.5 }\n")
     put("optspeed.toml", "[optimization]\nspeeds_kmh = -1\n")
     put("ms300.csv", "xi,m1\n-12,1e300\n-6,-1e300\n6,-1e300\n12,1e300\n")
@@ -115,6 +116,8 @@ CASES = [
     # reproduce ran the rigid parameter set and dropped --bending (its provenance named the body)
     (["reproduce", "--bending", "9"], "--bending: the printed Eqs. (2)-(10) have no car-body bending"),
     (["reproduce", "--parameter-set", "cited-source", "--bending", "9"], "--bending: the printed Eqs."),
+    (["reproduce", "--vehicle", "{netveh.toml}"], "[networks]: 'railride reproduce' reproduces the paper's "
+                                                  "spring-damper vehicle"),
     # a speed of --speeds named as --speeds; a zero and a negative sine frequency / amplitude refused alike
     (["ride", "--track", "erri-low", "--speeds", "40:5000:3", "--output", "theta_c_ddot"],
      "--speeds: 2520 km/h; expected speeds > 0 and <= 1000 km/h"),

@@ -104,6 +104,31 @@ def test_malformed_table_exit_2_and_good_table(capsys, tmp_path):
     assert rc == 0 and json.loads(out)["rms"] > 0
 
 
+def test_max_wavelength_on_a_table_and_inf(capsys, tmp_path):
+    # --max-wavelength was ignored for a CSV table, and 'inf' (which its message offered) refused
+    import numpy as np
+
+    from railride.track.spectra import track_spectrum
+
+    om = np.geomspace(2 * np.pi / 1000, 2 * np.pi / 0.05, 400)
+    table = tmp_path / "erri.csv"
+    table.write_text("wavenumber [rad/m],psd [m^2/(rad/m)]\n" + "\n".join(
+        f"{a:.17g},{b:.17g}" for a, b in zip(om, track_spectrum("erri-low").spatial_psd(om))))
+
+    def rms(*extra):
+        rc, out, err = run(capsys, "ride", "--speed", "120", "--output", "z_front_ddot", "--json", *extra)
+        assert rc == 0, err
+        return json.loads(out)["rms"]
+
+    whole, cut = rms("--track", str(table)), rms("--track", str(table), "--max-wavelength", "50")
+    named = rms("--track", "erri-low", "--max-wavelength", "50")
+    assert cut < whole and cut == pytest.approx(named, rel=1e-4)     # the table's log-log interpolation
+    assert rms("--track", "erri-low", "--max-wavelength", "inf") == rms("--track", "erri-low")
+    rc, _, err = run(capsys, "ride", "--track", str(table), "--speed", "120", "--output", "z_c",
+                     "--max-wavelength", "0.01")
+    assert rc == 2 and "--max-wavelength: track table 'erri.csv' covers wavelengths 0.05-1000 m" in err
+
+
 def test_no_partial_figure_on_error(capsys, tmp_path):
     png = tmp_path / "x.png"
     rc, _, _ = run(capsys, "psd", "--track", "erri-low", "--speed", "100", "--output", "nope", "--out", str(png))

@@ -93,10 +93,9 @@ def test_report_steps_is_the_number_of_progress_calls(tmp_path):
 
 
 @pytest.mark.parametrize("sections, message", [
-    (["reproduction"], "section 'reproduction' has no content in this study (the paper is reproduced for its "
-                       "Table 2 vehicle only, or with reproduce_paper = true)"),
-    (["comfort", "flexibility"], "section 'flexibility' has no content in this study (no design has a flexible "
-                                 "car body)"),
+    (["reproduction"], "section 'reproduction' has no content (the study does not reproduce the paper: "
+                       "reproduce_paper = false, or a vehicle other than Table 2 without reproduce_paper = true)"),
+    (["comfort", "flexibility"], "section 'flexibility' has no content (no design has a flexible car body)"),
 ])
 def test_a_section_without_content_is_refused_before_any_work(tmp_path, sections, message):
     # such a section used to be left out silently: a title page only, "sections []"
@@ -113,3 +112,24 @@ def test_a_section_without_content_is_refused_before_any_work(tmp_path, sections
 
     with pytest.raises(ParameterError, match="section 'reproduction' has no content"):
         report_steps(study, ["reproduction"])
+
+
+def test_a_section_a_computed_result_holds_nothing_for_is_refused(tmp_path):
+    # a StudyResult is judged by what it holds: a flexible study evaluated for its comfort values only
+    # has no flexibility figures (it used to give a title page only)
+    from railride._errors import ParameterError
+    from railride.report.study_report import report_steps, study_document
+    from railride.study.evaluation import evaluate_study
+    from railride.study.spec import Study
+    from railride.vehicle.car_body import CarBody
+    from railride.vehicle.parameters import VehicleParameters
+
+    study = Study.quick(VehicleParameters().replace(car_body=CarBody([9.0])), vehicle_source="flexible")
+    res = evaluate_study(study, parts={"comfort"})
+    for call in (lambda: build_study_report(res, tmp_path / "r.pdf", sections=["flexibility"]),
+                 lambda: report_steps(res, ["flexibility"]), lambda: study_document(res, ["flexibility"])):
+        with pytest.raises(ParameterError, match=r"section 'flexibility' has no content \(the result has no "
+                                                 r"flexible design's figures\)"):
+            call()
+    assert list(tmp_path.iterdir()) == []
+    assert report_steps(res, ["comfort"]) == 1                  # a section it has is counted, as before

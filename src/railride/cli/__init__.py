@@ -274,6 +274,9 @@ def _main(argv) -> int:
     from .._atomic import COMMITTED
 
     COMMITTED.clear()                   # what this run commits (main may run several times in a process)
+    from ._common import forget_warnings
+
+    forget_warnings()                   # and the warning lines it printed: each run prints its own once
     command, flags = None, {}
     try:
         install_signal_cleanup()

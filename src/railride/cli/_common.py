@@ -285,8 +285,13 @@ def warning_line(command: str, message) -> None:
         print(text, file=sys.stderr)
 
 
-#: Warning lines already printed (provenance builds the vehicle a second time).
+#: Warning lines already printed in this run (provenance builds the vehicle a second time).
 _WARNED: set = set()
+
+
+def forget_warnings() -> None:
+    """Start a run's record of printed warning lines afresh (:func:`railride.cli.main` may run several times)."""
+    _WARNED.clear()
 
 
 def _apply_network_args(params: VehicleParameters, args) -> VehicleParameters:

@@ -44,6 +44,12 @@ def run(args):
         from ..paper.equation_audit import RIGID_ONLY
 
         raise ParameterError(f"{car_body_flag(args)}: {RIGID_ONLY}; expected a rigid vehicle")
+    if vehicle.networks is not None and not vehicle.networks.is_default:    # a vehicle file's [networks]
+        from .._errors import ParameterError
+
+        raise ParameterError(f"--vehicle {getattr(args, 'vehicle', None)!r} [networks]: 'railride reproduce' "
+                             f"reproduces the paper's spring-damper vehicle; expected a vehicle without element "
+                             f"networks (bode, ride, psd, simulate take networks)")
     params = vehicle if name is None else None
 
     from ._common import atomic_outputs

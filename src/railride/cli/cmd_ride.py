@@ -105,22 +105,23 @@ def run(args):
     print(f"{sweep.output}{w} on {sweep.track} ({sweep.method})")
     d = sweep.to_dict()
     key = sweep.index_key
+    # a column of the Pade approximation's relative error against the exact covariance method, if any
+    pade = sweep.pade_relative_error
+    ph = f"  {'Pade ' + str(args.pade_order) + ' error':>14}" if pade is not None else ""
+    pe = [f"  {e:+14.3e}" for e in pade] if pade is not None else [""] * len(sweep.rms)
     if key is not None:
         head = index_label(key)
-        print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}  {head:>{max(10, len(head))}}")
-        for s, r, ri in zip(sweep.speed_kmh, sweep.rms, sweep.ride_index):
-            print(f"{s:12.1f}  {r:24.6g}  {ri:{max(10, len(head))}.4f}")
+        print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}  {head:>{max(10, len(head))}}{ph}")
+        for s, r, ri, e in zip(sweep.speed_kmh, sweep.rms, sweep.ride_index, pe):
+            print(f"{s:12.1f}  {r:24.6g}  {ri:{max(10, len(head))}.4f}{e}")
     elif "iso2631_comfort" in d:
-        print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}  {index_label('iso2631_comfort')}")
-        for s, r, band in zip(sweep.speed_kmh, sweep.rms, d["iso2631_comfort"]):
-            print(f"{s:12.1f}  {r:24.6g}  {band}")
+        print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}{ph}  {index_label('iso2631_comfort')}")
+        for s, r, band, e in zip(sweep.speed_kmh, sweep.rms, d["iso2631_comfort"], pe):
+            print(f"{s:12.1f}  {r:24.6g}{e}  {band}")
     else:
-        print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}")
-        for s, r in zip(sweep.speed_kmh, sweep.rms):
-            print(f"{s:12.1f}  {r:24.6g}")
-    if sweep.pade_relative_error is not None:
-        errs = ", ".join(f"{v:g} km/h {e:+.3e}" for v, e in zip(sweep.speed_kmh, sweep.pade_relative_error))
-        print(f"  Pade order {args.pade_order}: relative error against the exact covariance method: {errs}")
+        print(f"{'speed [km/h]':>12}  {'rms [' + sweep.unit + ']':>24}{ph}")
+        for s, r, e in zip(sweep.speed_kmh, sweep.rms, pe):
+            print(f"{s:12.1f}  {r:24.6g}{e}")
     if args.out:
         print(f"plot: {args.out}")
     return 0

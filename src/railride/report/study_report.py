@@ -675,21 +675,35 @@ def _check_sections(sections):
 
 
 def _check_sections_have_content(study, sections) -> None:
-    """Refuse a section asked for that this study gives no content (it would be left out silently)."""
+    """Refuse a section asked for that gives no content (it would be left out of the PDF silently).
+
+    ``study``: a :class:`~railride.study.spec.Study` (checked before any
+    work, by what its evaluation will compute) or a
+    :class:`~railride.study.evaluation.StudyResult` (by what it holds).
+    """
     from .._errors import ParameterError
+    from ..study.evaluation import StudyResult
 
     if sections is None:
         return
-    why = {"optimization": None if study.optimization is not None else "the study has no [optimization]",
-           "flexibility": None if any(p.car_body is not None for p in study.design_parameters().values())
-           else "no design has a flexible car body",
-           "active": None if study.active is not None and study.active.layouts and study.active.controllers
-           else "the study has no [active] layouts and controllers",
-           "reproduction": None if study.includes_reproduction
-           else "the paper is reproduced for its Table 2 vehicle only, or with reproduce_paper = true"}
+    if isinstance(study, StudyResult):
+        r = study
+        why = {"optimization": None if r.optimization is not None else "the result has no optimization",
+               "flexibility": None if r.flexibility else "the result has no flexible design's figures",
+               "active": None if r.active else "the result has no active designs",
+               "reproduction": None if r.paper is not None else "the result has no reproduction of the paper"}
+    else:
+        why = {"optimization": None if study.optimization is not None else "the study has no [optimization]",
+               "flexibility": None if any(p.car_body is not None for p in study.design_parameters().values())
+               else "no design has a flexible car body",
+               "active": None if study.active is not None and study.active.layouts and study.active.controllers
+               else "the study has no [active] layouts and controllers",
+               "reproduction": None if study.includes_reproduction
+               else "the study does not reproduce the paper: reproduce_paper = false, or a vehicle other than "
+                    "Table 2 without reproduce_paper = true"}
     empty = [x for x in sections if why.get(x)]
     if empty:
-        raise ParameterError(f"sections: section {empty[0]!r} has no content in this study ({why[empty[0]]}); "
+        raise ParameterError(f"sections: section {empty[0]!r} has no content ({why[empty[0]]}); "
                              f"expected sections among those it has, or none given for all of them")
 
 
@@ -714,7 +728,7 @@ def report_steps(study, sections=None) -> int:
 
     instance_of("study", study, (Study, StudyResult), "a Study (load_study) or a StudyResult (evaluate_study)")
     _check_sections(sections)
-    _check_sections_have_content(study.study if isinstance(study, StudyResult) else study, sections)
+    _check_sections_have_content(study, sections)
     if isinstance(study, StudyResult):
         r = study
         return len(_chosen(sections, r.optimization is not None, bool(r.flexibility), bool(r.active),
@@ -755,6 +769,8 @@ def study_document(res, sections=None, progress=None, executor=None) -> tuple[Do
     from ..study.evaluation import StudyResult
 
     instance_of("res", res, StudyResult, "a StudyResult (evaluate_study)")
+    _check_sections(sections)
+    _check_sections_have_content(res, sections)
     chosen = _chosen(sections, res.optimization is not None, bool(res.flexibility), bool(res.active),
                      res.paper is not None)
     doc = Document(res.study.title, executor=executor)
@@ -828,7 +844,7 @@ def build_study_report(study, out_path, sections=None, progress=None, executor=N
         if Path(source_dir).exists() and not Path(source_dir).is_dir():
             raise ParameterError(f"source_dir: {str(source_dir)!r} exists and is not a directory")
     _check_sections(sections)
-    _check_sections_have_content(study.study if isinstance(study, StudyResult) else study, sections)
+    _check_sections_have_content(study, sections)
     out_path = Path(out_path)
     parent = out_path.parent if str(out_path.parent) else Path(".")
     if not parent.is_dir():
