@@ -629,14 +629,17 @@ def ride_metric(system, output, track, speed_kmh, params=None, weighting=None,
     wt = _resolve_weighting(weighting)
     res = _variance(plant, spec, speed_kmh, wt, method, pade_order, **grid)
     rms = math.sqrt(res.variance)
-    err = None
-    if method == "pade":
-        exact = math.sqrt(_covariance_variance(plant, spec, speed_kmh, wt))
-        err = rms / exact - 1.0 if exact > 0 else 0.0
+    err = _pade_error(plant, spec, speed_kmh, wt, rms) if method == "pade" else None
     unit = _weighted_unit(plant.unit, wt)
     return RideMetric(rms, ride_index(rms), method, spec.name, float(speed_kmh), output,
                       wt.label if wt is not None else None, unit, err, res.tail_fraction)
 
+
+
+def _pade_error(plant, spec, speed_kmh, wt, rms) -> float:
+    """Relative error of a Pade RMS ``rms`` against the exact (covariance) RMS at one speed. [-]"""
+    exact = math.sqrt(_covariance_variance(plant, spec, speed_kmh, wt))
+    return rms / exact - 1.0 if exact > 0 else 0.0
 
 
 def _weighted_unit(unit, wt):
@@ -884,8 +887,7 @@ def speed_sweep(system, output, track, speeds_kmh, params=None, weighting=None,
     for s in speeds:
         rms.append(math.sqrt(_variance(plant, spec, s, wt, method, **kw).variance))
         if method == "pade":
-            exact = math.sqrt(_covariance_variance(plant, spec, s, wt))
-            err.append(rms[-1] / exact - 1.0 if exact > 0 else 0.0)
+            err.append(_pade_error(plant, spec, s, wt, rms[-1]))
         if progress is not None:
             progress()
     rms = np.array(rms)

@@ -5,6 +5,11 @@ from ._common import (Progress, add_json_option, add_vehicle_options, car_body_f
                       parameter_set_from_args, vehicle_from_args)
 
 
+#: Why ``reproduce`` takes no element networks, and where they go instead.
+_SPRING_DAMPER_ONLY = "'railride reproduce' reproduces the paper's spring-damper vehicle"
+_NETWORKS_ELSEWHERE = "bode, ride, psd, simulate take networks"
+
+
 def register(sub):
     p = sub.add_parser("reproduce", help="reproduce Tables 4 and 5 and the figure values of the paper",
                        description="The paper's sine experiment (0.01 m on z_w1): Table 4, Table 5 and the "
@@ -36,8 +41,7 @@ def run(args):
     if getattr(args, "network", None):      # the paper's experiment is of its springs and dampers
         from .._errors import ParameterError
 
-        raise ParameterError("--network: 'railride reproduce' reproduces the paper's spring-damper vehicle; expected "
-                             "no --network (bode, ride, psd, simulate take networks)")
+        raise ParameterError(f"--network: {_SPRING_DAMPER_ONLY}; expected no --network ({_NETWORKS_ELSEWHERE})")
     vehicle = vehicle_from_args(args)          # with --bending / --mode-shapes, also on a parameter set
     if vehicle.car_body is not None:            # name what the user gave
         from .._errors import ParameterError
@@ -47,9 +51,8 @@ def run(args):
     if vehicle.networks is not None and not vehicle.networks.is_default:    # a vehicle file's [networks]
         from .._errors import ParameterError
 
-        raise ParameterError(f"--vehicle {getattr(args, 'vehicle', None)!r} [networks]: 'railride reproduce' "
-                             f"reproduces the paper's spring-damper vehicle; expected a vehicle without element "
-                             f"networks (bode, ride, psd, simulate take networks)")
+        raise ParameterError(f"--vehicle {getattr(args, 'vehicle', None)!r} [networks]: {_SPRING_DAMPER_ONLY}; "
+                             f"expected a vehicle without element networks ({_NETWORKS_ELSEWHERE})")
     params = vehicle if name is None else None
 
     from ._common import atomic_outputs

@@ -648,10 +648,34 @@ _BUILDERS = {"summary": _section_summary, "assumptions": _section_assumptions, "
              "active": _section_active, "reproduction": _section_reproduction}
 
 
-def _chosen(sections, optimization, flexibility, active, paper) -> list:
-    """The sections of a report, in order: those asked for that have content."""
-    has = {"optimization": optimization, "flexibility": flexibility, "active": active, "reproduction": paper}
-    return [x for x in STUDY_SECTIONS if has.get(x, True) and (sections is None or x in sections)]
+def _chosen(sections, missing: dict) -> list:
+    """The sections of a report, in order: those asked for that have content (``missing``: :func:`_missing`)."""
+    return [x for x in STUDY_SECTIONS if missing.get(x) is None and (sections is None or x in sections)]
+
+
+def _missing(study) -> dict:
+    """Why each optional section has no content (None where it has): ``{section: reason or None}``.
+
+    ``study``: a :class:`~railride.study.spec.Study` (by what its evaluation
+    will compute) or a :class:`~railride.study.evaluation.StudyResult` (by
+    what it holds). The other sections always have content.
+    """
+    from ..study.evaluation import StudyResult
+
+    if isinstance(study, StudyResult):
+        r = study
+        return {"optimization": None if r.optimization is not None else "the result has no optimization",
+                "flexibility": None if r.flexibility else "the result has no flexible design's figures",
+                "active": None if r.active else "the result has no active designs",
+                "reproduction": None if r.paper is not None else "the result has no reproduction of the paper"}
+    return {"optimization": None if study.optimization is not None else "the study has no [optimization]",
+            "flexibility": None if any(p.car_body is not None for p in study.design_parameters().values())
+            else "no design has a flexible car body",
+            "active": None if study.active is not None and study.active.layouts and study.active.controllers
+            else "the study has no [active] layouts and controllers",
+            "reproduction": None if study.includes_reproduction
+            else "the study does not reproduce the paper: reproduce_paper = false, or a vehicle other than "
+                 "Table 2 without reproduce_paper = true"}
 
 
 #: The evaluation parts each section needs (the other sections need only the always computed ones).
@@ -675,32 +699,12 @@ def _check_sections(sections):
 
 
 def _check_sections_have_content(study, sections) -> None:
-    """Refuse a section asked for that gives no content (it would be left out of the PDF silently).
-
-    ``study``: a :class:`~railride.study.spec.Study` (checked before any
-    work, by what its evaluation will compute) or a
-    :class:`~railride.study.evaluation.StudyResult` (by what it holds).
-    """
+    """Refuse a section asked for that has no content (:func:`_missing`): it would be left out silently."""
     from .._errors import ParameterError
-    from ..study.evaluation import StudyResult
 
     if sections is None:
         return
-    if isinstance(study, StudyResult):
-        r = study
-        why = {"optimization": None if r.optimization is not None else "the result has no optimization",
-               "flexibility": None if r.flexibility else "the result has no flexible design's figures",
-               "active": None if r.active else "the result has no active designs",
-               "reproduction": None if r.paper is not None else "the result has no reproduction of the paper"}
-    else:
-        why = {"optimization": None if study.optimization is not None else "the study has no [optimization]",
-               "flexibility": None if any(p.car_body is not None for p in study.design_parameters().values())
-               else "no design has a flexible car body",
-               "active": None if study.active is not None and study.active.layouts and study.active.controllers
-               else "the study has no [active] layouts and controllers",
-               "reproduction": None if study.includes_reproduction
-               else "the study does not reproduce the paper: reproduce_paper = false, or a vehicle other than "
-                    "Table 2 without reproduce_paper = true"}
+    why = _missing(study)
     empty = [x for x in sections if why.get(x)]
     if empty:
         raise ParameterError(f"sections: section {empty[0]!r} has no content ({why[empty[0]]}); "
@@ -729,17 +733,10 @@ def report_steps(study, sections=None) -> int:
     instance_of("study", study, (Study, StudyResult), "a Study (load_study) or a StudyResult (evaluate_study)")
     _check_sections(sections)
     _check_sections_have_content(study, sections)
+    chosen = _chosen(sections, _missing(study))
     if isinstance(study, StudyResult):
-        r = study
-        return len(_chosen(sections, r.optimization is not None, bool(r.flexibility), bool(r.active),
-                           r.paper is not None))
+        return len(chosen)
     parts = None if sections is None else set().union(*[_NEEDS.get(x, set()) for x in sections])
-    asked = set(_NEEDS) if sections is None else set(sections)
-    flexible = any(p.car_body is not None for p in study.design_parameters().values())
-    active = study.active is not None and bool(study.active.layouts) and bool(study.active.controllers)
-    chosen = _chosen(sections, study.optimization is not None and "optimization" in asked,
-                     flexible and "flexibility" in asked, active and "active" in asked,
-                     study.includes_reproduction and "reproduction" in asked)
     return progress_steps(study, parts) + len(chosen)
 
 
@@ -771,8 +768,7 @@ def study_document(res, sections=None, progress=None, executor=None) -> tuple[Do
     instance_of("res", res, StudyResult, "a StudyResult (evaluate_study)")
     _check_sections(sections)
     _check_sections_have_content(res, sections)
-    chosen = _chosen(sections, res.optimization is not None, bool(res.flexibility), bool(res.active),
-                     res.paper is not None)
+    chosen = _chosen(sections, _missing(res))
     doc = Document(res.study.title, executor=executor)
     _title(doc, res, chosen)
     notes = res.summary.notes if res.summary is not None and "summary" in chosen else ()
